@@ -1,0 +1,522 @@
+"""Face-based compressible FV solver on any ``FaceMesh`` (FiPy meshes via ``fipy_mesh.py``).
+
+Euler equations in conservative variables U = (rho, rho u_x, rho u_y, rho u_z, E) per cell,
+for one material of any ``hybrid_uwx.eos`` kind:
+
+* reconstruction: least-squares cell gradients of the primitives (rho, u, rho e), weights
+  1/|x_j - x_i|^2 over the face neighbours (Barth & Jespersen 1989; Blazek 2015, sec. 5.3.4),
+  limited per cell by Barth-Jespersen (face values inside the neighbours' range) or
+  Venkatakrishnan (1995, J. Comput. Phys. 118:120; eps^2 = (K h)^3, h = 2 V / sum_f A_f);
+* flux: HLLC (or Rusanov) of ``flux.py`` through the face normal n; the flux functions split
+  the velocity into u.n and the tangential rest, which is the rotation into the face frame;
+* geometric source: dU_i/dt = -(1/V_i) sum_f s_if A_f (F_f - p_i n_f [momentum only]),
+  with s_if n_f the outward normal.  The -p_i n_f term adds p_i sum_f A_f n_f, which is the
+  hoop source p dr dz of axisymmetric cells and 2 p r dr of spherical ones in FiPy's measures
+  (zero up to round-off on closed planar cells); HLLC returns F = (0, p n, 0) bit for bit on
+  a uniform state at rest, so such a state stays exactly at rest in every geometry;
+* time: SSP-RK2 (Shu & Osher 1988) with dt = cfl / max_i sum_f A_f (|u_i.n_f| + c_i) / (2 V_i),
+  which is cfl / sum_d (|u_d| + c)/dx_d on a Cartesian cell.
+
+Boundary groups of exterior faces take a ``boundary.Boundary``: wall/symmetry (mirror the
+face state), outflow (zero gradient), prescribed (fixed state), nonreflecting (characteristic
+far field with the ambient state, Thompson 1987 with the Higdon 1986 angle correction, as in
+``boundary.py``) and callback (``callback(face_centres (m, 3), t) -> (rho, u (m, 3), p)`` at
+every stage, the SPH-FV seam).  A reconstructed face state with a non-positive density or a
+non-finite sound speed falls back to the cell average (positivity).
+
+Every loop runs over its own output index (faces for fluxes, cells for gradients and
+residuals through the cell -> faces CSR), so the prange loops have no shared writes.
+"""
+import numpy as np
+from numba import njit, prange
+
+from hybrid_uwx.eos import energy_from_pressure, pressure_and_sound_speed
+
+from .boundary import Boundary, state_vector
+from .eos_bridge import pressure_array, sound_speed_array, specific_energy_array
+from .fipy_mesh import FaceMesh, from_fipy
+from .flux import FLUXES, euler_flux
+
+NVAR = 5
+FIRST_ORDER, BARTH_JESPERSEN, VENKATAKRISHNAN = range(3)
+LIMITERS = {"first_order": FIRST_ORDER, "barth_jespersen": BARTH_JESPERSEN,
+            "venkatakrishnan": VENKATAKRISHNAN}
+INTERIOR, WALL, OUTFLOW, FIXED, NONREFLECTING = -1, 0, 1, 2, 3
+BC_CODES = {"wall": WALL, "symmetry": WALL, "outflow": OUTFLOW, "prescribed": FIXED,
+            "callback": FIXED, "nonreflecting": NONREFLECTING}
+
+
+# ---- kernels --------------------------------------------------------------------------------
+@njit(parallel=True, cache=True)
+def primitives(U, W, P, C, kind, params):
+    """W = (rho, u_x, u_y, u_z, rho e), P = p, C = c per cell from U."""
+    for i in prange(U.shape[0]):
+        rho = U[i, 0]
+        ux = U[i, 1] / rho
+        uy = U[i, 2] / rho
+        uz = U[i, 3] / rho
+        rhoe = U[i, 4] - 0.5 * rho * (ux * ux + uy * uy + uz * uz)
+        W[i, 0] = rho
+        W[i, 1] = ux
+        W[i, 2] = uy
+        W[i, 3] = uz
+        W[i, 4] = rhoe
+        P[i], C[i] = pressure_and_sound_speed(kind, params, rho, rhoe / rho)
+
+
+@njit(cache=True, inline="always")
+def _neighbour(face_cells, f, i):
+    """The cell across face f from cell i (-1 on an exterior face)."""
+    a = face_cells[f, 0]
+    return face_cells[f, 1] if a == i else a
+
+
+@njit(parallel=True, cache=True)
+def gradients(W, G, lsq, cc, face_cells, ptr, cell_faces):
+    """Least-squares gradients G[i, v] = lsq_i sum_j w_ij (x_j - x_i)(W_j - W_i), w = 1/|dx|^2."""
+    for i in prange(W.shape[0]):
+        for v in range(NVAR):
+            for d in range(3):
+                G[i, v, d] = 0.0
+        for k in range(ptr[i], ptr[i + 1]):
+            j = _neighbour(face_cells, cell_faces[k], i)
+            if j < 0:
+                continue
+            dx = cc[j, 0] - cc[i, 0]
+            dy = cc[j, 1] - cc[i, 1]
+            dz = cc[j, 2] - cc[i, 2]
+            w = 1.0 / (dx * dx + dy * dy + dz * dz)
+            for v in range(NVAR):
+                dq = w * (W[j, v] - W[i, v])
+                G[i, v, 0] += dq * dx
+                G[i, v, 1] += dq * dy
+                G[i, v, 2] += dq * dz
+        for v in range(NVAR):
+            b0 = G[i, v, 0]
+            b1 = G[i, v, 1]
+            b2 = G[i, v, 2]
+            for d in range(3):
+                G[i, v, d] = lsq[i, d, 0] * b0 + lsq[i, d, 1] * b1 + lsq[i, d, 2] * b2
+
+
+@njit(parallel=True, cache=True)
+def limit_gradients(W, G, cc, fc, face_cells, ptr, cell_faces, limiter, eps2):
+    """Scale each G[i, v] by its limiter phi in [0, 1]: Barth-Jespersen
+    phi = min_f min(1, r_f), r_f = (q_max - q_i)/dq_f or (q_min - q_i)/dq_f, dq_f = G.(x_f - x_i);
+    Venkatakrishnan phi_f = (D^2 + eps^2 + 2 dq D) / (D^2 + 2 dq^2 + dq D + eps^2) with
+    D = q_max - q_i or q_min - q_i (eps2 per cell)."""
+    for i in prange(W.shape[0]):
+        for v in range(NVAR):
+            q = W[i, v]
+            q_max = q
+            q_min = q
+            for k in range(ptr[i], ptr[i + 1]):
+                j = _neighbour(face_cells, cell_faces[k], i)
+                if j >= 0:
+                    q_max = max(q_max, W[j, v])
+                    q_min = min(q_min, W[j, v])
+            phi = 1.0
+            for k in range(ptr[i], ptr[i + 1]):
+                f = cell_faces[k]
+                dq = (G[i, v, 0] * (fc[f, 0] - cc[i, 0]) + G[i, v, 1] * (fc[f, 1] - cc[i, 1])
+                      + G[i, v, 2] * (fc[f, 2] - cc[i, 2]))
+                if dq > 0.0:
+                    big = q_max - q
+                elif dq < 0.0:
+                    big = q_min - q
+                else:
+                    continue
+                if limiter == BARTH_JESPERSEN:
+                    phi = min(phi, big / dq)
+                else:
+                    num = big * big + eps2[i] + 2.0 * dq * big
+                    phi = min(phi, num / (big * big + 2.0 * dq * dq + dq * big + eps2[i]))
+            phi = max(phi, 0.0)
+            for d in range(3):
+                G[i, v, d] *= phi
+
+
+@njit(cache=True, inline="always")
+def _face_state(W, G, P, C, i, dx, dy, dz, kind, params):
+    """(rho, u_x, u_y, u_z, p, c, E) of cell i extrapolated by dx to a face; the cell
+    average where the extrapolated state is not physical (rho <= 0, c not finite and > 0)."""
+    rho = W[i, 0] + G[i, 0, 0] * dx + G[i, 0, 1] * dy + G[i, 0, 2] * dz
+    ux = W[i, 1] + G[i, 1, 0] * dx + G[i, 1, 1] * dy + G[i, 1, 2] * dz
+    uy = W[i, 2] + G[i, 2, 0] * dx + G[i, 2, 1] * dy + G[i, 2, 2] * dz
+    uz = W[i, 3] + G[i, 3, 0] * dx + G[i, 3, 1] * dy + G[i, 3, 2] * dz
+    rhoe = W[i, 4] + G[i, 4, 0] * dx + G[i, 4, 1] * dy + G[i, 4, 2] * dz
+    p = 0.0
+    c = 0.0
+    if rho > 0.0:
+        p, c = pressure_and_sound_speed(kind, params, rho, rhoe / rho)
+    if not (c > 0.0 and c < np.inf and p == p):
+        rho, ux, uy, uz, rhoe = W[i, 0], W[i, 1], W[i, 2], W[i, 3], W[i, 4]
+        p, c = P[i], C[i]
+    return rho, ux, uy, uz, p, c, rhoe + 0.5 * rho * (ux * ux + uy * uy + uz * uz)
+
+
+@njit(cache=True, inline="always")
+def _ghost_state(code, rho, ux, uy, uz, p, c, e_tot, nx, ny, nz, sv, oblique, kind, params):
+    """Outside state of an exterior face (outward normal n) from the inside face state
+    (rho, u, p, c, E).  Wall: the mirror image (|u| and so E unchanged).  Outflow: the inside
+    state.
+
+    sv = (rho, u_x, u_y, u_z, rho e, p, c) of the prescribed or ambient state.
+    Nonreflecting (Thompson 1987; Higdon 1986; see boundary.py): outgoing invariant
+    w = p' + Z u'_n kept, p'_b = w / (1 + cos theta), u'_nb = cos theta p'_b / Z,
+    cos theta = |u'_n| / |u'|; tangential velocity from inside; density along the isentrope
+    from the upstream side.
+    """
+    if code == WALL:
+        un = ux * nx + uy * ny + uz * nz
+        ux_b = ux - 2.0 * un * nx
+        uy_b = uy - 2.0 * un * ny
+        uz_b = uz - 2.0 * un * nz
+        return rho, ux_b, uy_b, uz_b, p, c, e_tot
+    if code == FIXED:
+        e = sv[4] + 0.5 * sv[0] * (sv[1] * sv[1] + sv[2] * sv[2] + sv[3] * sv[3])
+        return sv[0], sv[1], sv[2], sv[3], sv[5], sv[6], e
+    if code == NONREFLECTING:
+        dux = ux - sv[1]
+        duy = uy - sv[2]
+        duz = uz - sv[3]
+        dun = dux * nx + duy * ny + duz * nz
+        du2 = dux * dux + duy * duy + duz * duz
+        cos_t = 1.0
+        if oblique and du2 > (1e-12 * c) ** 2:
+            cos_t = abs(dun) / np.sqrt(du2)
+        z = rho * c
+        w = (p - sv[5]) + z * dun
+        dp_b = w / (1.0 + cos_t)
+        p_b = sv[5] + dp_b
+        un_b = sv[1] * nx + sv[2] * ny + sv[3] * nz + cos_t * dp_b / z
+        un = ux * nx + uy * ny + uz * nz
+        ux_b = ux + (un_b - un) * nx
+        uy_b = uy + (un_b - un) * ny
+        uz_b = uz + (un_b - un) * nz
+        if un_b >= 0.0:
+            rho_b = rho + (p_b - p) / (c * c)
+        else:
+            rho_b = sv[0] + (p_b - sv[5]) / (sv[6] * sv[6])
+        rho_b = max(rho_b, 1e-6 * rho)
+        e_b = energy_from_pressure(kind, params, rho_b, p_b)
+        p_b, c_b = pressure_and_sound_speed(kind, params, rho_b, e_b)
+        return (rho_b, ux_b, uy_b, uz_b, p_b, c_b,
+                rho_b * e_b + 0.5 * rho_b * (ux_b * ux_b + uy_b * uy_b + uz_b * uz_b))
+    return rho, ux, uy, uz, p, c, e_tot
+
+
+@njit(parallel=True, cache=True)
+def face_fluxes(W, G, P, C, cc, fc, fn, face_cells, bc_code, bc_state, oblique, F,
+                flux_kind, kind, params):
+    """F[f] = numerical flux through face f in the direction of its normal (per unit area)."""
+    for f in prange(fn.shape[0]):
+        i = face_cells[f, 0]
+        j = face_cells[f, 1]
+        nx = fn[f, 0]
+        ny = fn[f, 1]
+        nz = fn[f, 2]
+        rl, uxl, uyl, uzl, pl, cl, el = _face_state(
+            W, G, P, C, i, fc[f, 0] - cc[i, 0], fc[f, 1] - cc[i, 1], fc[f, 2] - cc[i, 2],
+            kind, params)
+        if j >= 0:
+            rr, uxr, uyr, uzr, pr, cr, er = _face_state(
+                W, G, P, C, j, fc[f, 0] - cc[j, 0], fc[f, 1] - cc[j, 1], fc[f, 2] - cc[j, 2],
+                kind, params)
+        else:
+            rr, uxr, uyr, uzr, pr, cr, er = _ghost_state(
+                bc_code[f], rl, uxl, uyl, uzl, pl, cl, el, nx, ny, nz, bc_state[f],
+                oblique[f], kind, params)
+        f0, f1, f2, f3, f4 = euler_flux(flux_kind, rl, uxl, uyl, uzl, pl, cl, el,
+                                        rr, uxr, uyr, uzr, pr, cr, er, nx, ny, nz)
+        F[f, 0] = f0
+        F[f, 1] = f1
+        F[f, 2] = f2
+        F[f, 3] = f3
+        F[f, 4] = f4
+
+
+@njit(parallel=True, cache=True)
+def residual(F, P, area, fn, vol, ptr, cell_faces, cell_face_sign, R):
+    """R_i = -(1/V_i) sum_f s_if A_f (F_f - p_i n_f [momentum]) (module docstring)."""
+    for i in prange(vol.shape[0]):
+        r0 = 0.0
+        r1 = 0.0
+        r2 = 0.0
+        r3 = 0.0
+        r4 = 0.0
+        p = P[i]
+        for k in range(ptr[i], ptr[i + 1]):
+            f = cell_faces[k]
+            a = cell_face_sign[k] * area[f]
+            r0 -= a * F[f, 0]
+            r1 -= a * (F[f, 1] - p * fn[f, 0])
+            r2 -= a * (F[f, 2] - p * fn[f, 1])
+            r3 -= a * (F[f, 3] - p * fn[f, 2])
+            r4 -= a * F[f, 4]
+        inv = 1.0 / vol[i]
+        R[i, 0] = r0 * inv
+        R[i, 1] = r1 * inv
+        R[i, 2] = r2 * inv
+        R[i, 3] = r3 * inv
+        R[i, 4] = r4 * inv
+
+
+@njit(parallel=True, cache=True)
+def stage_update(U_out, U0, U1, R, a, dt):
+    """U_out = a U0 + (1 - a)(U1 + dt R) (one SSP-RK2 stage)."""
+    b = 1.0 - a
+    for i in prange(U0.shape[0]):
+        for v in range(NVAR):
+            U_out[i, v] = a * U0[i, v] + b * (U1[i, v] + dt * R[i, v])
+
+
+@njit(cache=True)
+def max_rate(W, C, area, fn, vol, ptr, cell_faces):
+    """max_i sum_f A_f (|u_i.n_f| + c_i) / (2 V_i): the inverse CFL time step [1/s]."""
+    rate = 0.0
+    for i in range(vol.shape[0]):
+        s = 0.0
+        for k in range(ptr[i], ptr[i + 1]):
+            f = cell_faces[k]
+            un = W[i, 1] * fn[f, 0] + W[i, 2] * fn[f, 1] + W[i, 3] * fn[f, 2]
+            s += area[f] * (abs(un) + C[i])
+        rate = max(rate, 0.5 * s / vol[i])
+    return rate
+
+
+# ---- set-up ---------------------------------------------------------------------------------
+def least_squares_inverses(mesh: FaceMesh):
+    """(nc, 3, 3) inverses of M_i = sum_j w_ij dx dx^T over the mesh's `dim` axes (zero
+    elsewhere).  A singular M (a cell with too few neighbours) gets a zero inverse: that
+    cell is first order."""
+    nc, d = mesh.n_cells, mesh.dim
+    cells = mesh.face_cells
+    inner = cells[:, 1] >= 0
+    a, b = cells[inner, 0], cells[inner, 1]
+    dx = mesh.cell_centres[b, :d] - mesh.cell_centres[a, :d]
+    w = 1.0 / np.einsum("fi,fi->f", dx, dx)
+    outer = w[:, None, None] * dx[:, :, None] * dx[:, None, :]
+    m = np.zeros((nc, d, d))
+    np.add.at(m, a, outer)
+    np.add.at(m, b, outer)
+    inv = np.zeros((nc, 3, 3))
+    ok = np.linalg.cond(m) < 1e12
+    inv[np.ix_(ok, range(d), range(d))] = np.linalg.inv(m[ok])
+    return inv
+
+
+class UnstructuredFVSolver:
+    """Face-based FV solver (module docstring) with the ``hybrid_uwx.solver.Solver`` protocol.
+
+    Parameters
+    ----------
+    mesh : FaceMesh, or a FiPy mesh (converted by ``fipy_mesh.from_fipy(mesh, groups)``)
+    kind, params : EOS of the (single) material, as in ``hybrid_uwx.eos``
+    density, velocity, pressure : initial primitive state per cell, (n,), (n,) / (n, d) /
+        (n, 3), (n,)  [kg/m^3, m/s, Pa]
+    boundaries : {group name: Boundary}; groups not named are walls (kinds: wall, symmetry,
+        outflow, prescribed, nonreflecting, callback)
+    cfl : Courant number of ``stable_dt``
+    limiter : "barth_jespersen" (default), "venkatakrishnan" or "first_order"
+    flux : "hllc" (default) or "rusanov"
+    venkatakrishnan_k : K of eps^2 = (K h)^3
+    groups : extra boundary groups for a FiPy mesh (see ``from_fipy``)
+    """
+
+    def __init__(self, mesh, kind, params, density, velocity, pressure, boundaries=None,
+                 cfl=0.5, limiter="barth_jespersen", flux="hllc", time=0.0,
+                 venkatakrishnan_k=5.0, groups=None):
+        if not isinstance(mesh, FaceMesh):
+            mesh = from_fipy(mesh, groups)
+        self.mesh = mesh
+        self.kind = int(kind)
+        self.params = np.ascontiguousarray(params, dtype=np.float64)
+        self.cfl = float(cfl)
+        self.limiter = LIMITERS[limiter]
+        self.flux_kind = FLUXES[flux]
+        self.time = float(time)
+        self.n_items = mesh.n_cells
+        nc, nf = mesh.n_cells, mesh.n_faces
+        self._lsq = least_squares_inverses(mesh)
+        size = 2.0 * mesh.cell_volumes / np.bincount(
+            np.concatenate((mesh.face_cells[:, 0], mesh.face_cells[mesh.face_cells[:, 1] >= 0, 1])),
+            weights=np.concatenate((mesh.face_areas,
+                                    mesh.face_areas[mesh.face_cells[:, 1] >= 0])),
+            minlength=nc)
+        self._eps2 = (float(venkatakrishnan_k) * size) ** 3
+        self._setup_boundaries(boundaries or {})
+        self.U = np.zeros((nc, NVAR))
+        self._U1 = np.zeros((nc, NVAR))
+        self._W = np.zeros((nc, NVAR))
+        self._P = np.zeros(nc)
+        self._C = np.zeros(nc)
+        self._G = np.zeros((nc, NVAR, 3))
+        self._F = np.zeros((nf, NVAR))
+        self._R = np.zeros((nc, NVAR))
+        self.set_primitive(density, velocity, pressure)
+
+    def _setup_boundaries(self, boundaries):
+        m = self.mesh
+        unknown = set(boundaries) - set(m.group_names)
+        if unknown:
+            raise ValueError(f"unknown boundary groups {sorted(unknown)}; the mesh has "
+                             f"{list(m.group_names)}")
+        self.boundaries = {name: boundaries.get(name, Boundary("wall")) for name in m.group_names}
+        self._bc_code = np.full(m.n_faces, INTERIOR, dtype=np.int64)
+        self._bc_state = np.zeros((m.n_faces, 7))
+        self._oblique = np.zeros(m.n_faces, dtype=np.bool_)
+        self._callbacks = []
+        for name, bc in self.boundaries.items():
+            if bc.kind not in BC_CODES:
+                raise ValueError(f"boundary kind {bc.kind!r} is not supported on face meshes; "
+                                 f"use one of {sorted(BC_CODES)}")
+            faces = m.group_faces(name)
+            self._bc_code[faces] = BC_CODES[bc.kind]
+            self._oblique[faces] = bc.oblique
+            if bc.state is not None:
+                self._bc_state[faces] = state_vector(self.kind, self.params, bc.state)
+            if bc.kind == "callback":
+                self._callbacks.append((faces, bc.callback))
+
+    def _fill_callbacks(self, t):
+        """Ghost states of the callback groups at stage time t (the SPH-FV seam)."""
+        for faces, callback in self._callbacks:
+            rho, vel, p = callback(self.mesh.face_centres[faces], t)
+            rho = np.ascontiguousarray(rho, dtype=np.float64).reshape(-1)
+            p = np.ascontiguousarray(p, dtype=np.float64).reshape(-1)
+            vel = np.asarray(vel, dtype=np.float64).reshape(rho.size, -1)
+            e = specific_energy_array(self.kind, self.params, rho, p)
+            state = self._bc_state[faces]
+            state[:, 0] = rho
+            state[:, 1:4] = 0.0
+            state[:, 1:1 + min(3, vel.shape[1])] = vel[:, :3]
+            state[:, 4] = rho * e
+            state[:, 5] = pressure_array(self.kind, self.params, rho, e)
+            state[:, 6] = sound_speed_array(self.kind, self.params, rho, e)
+            self._bc_state[faces] = state
+
+    # ---- state ------------------------------------------------------------------------------
+    def set_primitive(self, density, velocity, pressure):
+        """Set U from primitive (rho, u, p) per cell."""
+        rho = np.ascontiguousarray(density, dtype=np.float64).reshape(-1)
+        p = np.ascontiguousarray(pressure, dtype=np.float64).reshape(-1)
+        vel = np.asarray(velocity, dtype=np.float64).reshape(rho.size, -1)
+        u = np.zeros((rho.size, 3))
+        u[:, :min(3, vel.shape[1])] = vel[:, :3]
+        e = specific_energy_array(self.kind, self.params, rho, p)
+        self.U[:, 0] = rho
+        self.U[:, 1:4] = rho[:, None] * u
+        self.U[:, 4] = rho * e + 0.5 * rho * np.einsum("ij,ij->i", u, u)
+
+    def _residual(self, U, t):
+        """R = L(U), the semi-discrete right-hand side."""
+        m = self.mesh
+        primitives(U, self._W, self._P, self._C, self.kind, self.params)
+        if self._callbacks:
+            self._fill_callbacks(t)
+        if self.limiter != FIRST_ORDER:
+            gradients(self._W, self._G, self._lsq, m.cell_centres, m.face_cells,
+                      m.cell_face_ptr, m.cell_faces)
+            limit_gradients(self._W, self._G, m.cell_centres, m.face_centres, m.face_cells,
+                            m.cell_face_ptr, m.cell_faces, self.limiter, self._eps2)
+        face_fluxes(self._W, self._G, self._P, self._C, m.cell_centres, m.face_centres,
+                    m.face_normals, m.face_cells, self._bc_code, self._bc_state, self._oblique,
+                    self._F, self.flux_kind, self.kind, self.params)
+        residual(self._F, self._P, m.face_areas, m.face_normals, m.cell_volumes,
+                 m.cell_face_ptr, m.cell_faces, m.cell_face_sign, self._R)
+        return self._R
+
+    # ---- protocol ---------------------------------------------------------------------------
+    def stable_dt(self):
+        """CFL step cfl / max_i sum_f A_f (|u.n| + c) / (2 V_i)."""
+        m = self.mesh
+        primitives(self.U, self._W, self._P, self._C, self.kind, self.params)
+        return self.cfl / max_rate(self._W, self._C, m.face_areas, m.face_normals,
+                                   m.cell_volumes, m.cell_face_ptr, m.cell_faces)
+
+    def advance(self, dt):
+        """One SSP-RK2 step: U1 = U + dt L(U); U = (U + U1 + dt L(U1)) / 2."""
+        R = self._residual(self.U, self.time)
+        stage_update(self._U1, self.U, self.U, R, 0.0, dt)
+        R = self._residual(self._U1, self.time + dt)
+        stage_update(self.U, self.U, self._U1, R, 0.5, dt)
+        self.time += dt
+
+    def primitive_fields(self):
+        """(rho, velocity (n, 3), p, e) per cell."""
+        rho = self.U[:, 0].copy()
+        vel = self.U[:, 1:4] / rho[:, None]
+        e = self.U[:, 4] / rho - 0.5 * np.einsum("ij,ij->i", vel, vel)
+        return rho, vel, pressure_array(self.kind, self.params, rho, e), e
+
+    def fields(self):
+        rho, vel, p, e = self.primitive_fields()
+        n = rho.size
+        return {"position": self.mesh.cell_centres.copy(), "density": rho, "pressure": p,
+                "velocity": vel, "internal_energy": e,
+                "material": np.zeros(n, dtype=np.int32), "kind": np.zeros(n, dtype=np.int32)}
+
+    def probe(self, points):
+        """Pressure at points (m, 3): linear between cell centres in 1D, piecewise linear on
+        their Delaunay triangulation in 2D/3D (nearest cell outside it).  Points map to mesh
+        coordinates as in ``FVSolver.probe`` (r = |x| for 1D radial meshes, (hypot(x, z), y)
+        for axisymmetric ones)."""
+        from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator
+        pts = np.atleast_2d(np.asarray(points, dtype=float))
+        m = self.mesh
+        if m.geometry in ("cylindrical", "spherical"):
+            coords = np.linalg.norm(pts, axis=1)[:, None]
+        elif m.geometry == "axisymmetric":
+            coords = np.stack([np.hypot(pts[:, 0], pts[:, 2]), pts[:, 1]], axis=1)
+        else:
+            coords = pts[:, :m.dim]
+        _, _, p, _ = self.primitive_fields()
+        centres = m.cell_centres[:, :m.dim]
+        if m.dim == 1:
+            order = np.argsort(centres[:, 0])
+            return np.interp(coords[:, 0], centres[order, 0], p[order])
+        value = LinearNDInterpolator(centres, p)(coords)
+        outside = ~np.isfinite(value)
+        if outside.any():
+            value[outside] = NearestNDInterpolator(centres, p)(coords[outside])
+        return value
+
+    def health(self):
+        rho, vel, p, e = self.primitive_fields()
+        p_min = self.params[-1]
+        bad = ~np.isfinite(rho) | (rho <= 0.0) | ~np.isfinite(p) | ~np.isfinite(e)
+        bad |= ~np.all(np.isfinite(vel), axis=1)
+        if p_min > -1e299:
+            bad |= p < p_min
+        if not bad.any():
+            return None
+        i = int(np.argmax(bad))
+        pos = self.mesh.cell_centres[i]
+        return (f"FV cell {i} at {pos.tolist()}: density {rho[i]:.6g}, pressure {p[i]:.6g}, "
+                f"internal energy {e[i]:.6g}")
+
+    def diagnostics(self):
+        """Totals over the mesh's own measure (per radian or steradian on curved meshes)."""
+        vol = self.mesh.cell_volumes
+        return {"mass": float(self.U[:, 0] @ vol),
+                "momentum": [float(self.U[:, 1 + d] @ vol) for d in range(3)],
+                "energy": float(self.U[:, 4] @ vol)}
+
+    def get_state(self):
+        return {"time": self.time, "U": self.U.copy()}
+
+    def set_state(self, state):
+        self.time = float(state["time"])
+        self.U[...] = state["U"]
+
+    def run(self, t_end, max_steps=10 ** 7, callback=None):
+        """Advance to t_end with CFL steps; ``callback(solver)`` after each step."""
+        steps = 0
+        while self.time < t_end * (1.0 - 1e-14) and steps < max_steps:
+            dt = min(self.stable_dt(), t_end - self.time)
+            self.advance(dt)
+            steps += 1
+            if callback is not None:
+                callback(self)
+        return steps
