@@ -49,9 +49,14 @@ WALL_KIND = 1
 @njit(cache=True, parallel=True, fastmath={"contract", "arcp"})
 def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, material,
                 kind, correction, grad_rho, grad_rho_self, dim, alpha, beta, delta, gravity,
-                spacing, shift_r, want_shift, drho, dv, de, shift_sum, max_mu):
+                spacing, shift_r, want_shift, axisym, axis_floor, drho, dv, de, shift_sum,
+                max_mu, hoop):
     """Fill drho (nt,), dv (nt, 3), de (nt,), shift_sum (nt, 3), max_mu (nt,) for the
-    targets.  ``grad_rho`` (N, 3) is <grad rho>^L for every source (images included);
+    targets.  ``mass`` is the mass in the artificial viscosity: the particle mass in
+    Cartesian runs, the meridian areal mass rho_j A_j in axisymmetric ones (``axisym``, see
+    ``sph.axisymmetric``, whose variational ring form replaces the pressure and continuity
+    sums there), where ``hoop`` (nt,) receives the hoop term S_i u_r,i / r_i, 1/r_i floored
+    at ``axis_floor`` h_i.  ``grad_rho`` (N, 3) is <grad rho>^L for every source (images included);
     for wall ghosts, whose gradient is not computed, the target's own gradient is used
     (``grad_rho_self`` says which sources have their own).  ``volume`` is m/rho.
 
@@ -87,6 +92,10 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
         inv_rhoi = 1.0 / rhoi
         mi = material[i]
         inv_w_dx = 1.0 / kernel_value(spacing[t], hi, dim)
+        # axisymmetric (x0 = r, x1 = z): 1/r with the axis floor, du_r/dr for the axis limit
+        inv_ri = 1.0 / max(xi0, axis_floor * hi) if axisym else 0.0
+        flow = 0.0
+        hoop_sum = 0.0
         div = 0.0
         diffusion = 0.0
         a0 = 0.0
@@ -97,6 +106,7 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
         s1 = 0.0
         s2 = 0.0
         mu_max = 0.0
+        visc_work = 0.0
         for s in range(offsets[t], offsets[t + 1]):
             j = neighbours[s]
             dx0 = xi0 - x[j, 0]
@@ -125,9 +135,24 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
             div -= (du0 * lg0 + du1 * lg1 + du2 * lg2) * vol
             udotgw = du0 * gw0 + du1 * gw1 + du2 * gw2
             psum = (pi + p[j]) * vol * inv_rhoi
-            a0 -= psum * gw0
-            a1 -= psum * gw1
-            a2 -= psum * gw2
+            geometric = 1.0
+            if axisym:
+                # variational ring forces (sph.axisymmetric): weights r_j rho_j/(r_i rho_i),
+                # signed r_j radially (r rho is odd across the axis), |r_j| axially (so
+                # that image pairs keep axial forces antisymmetric)
+                rj = x[j, 0]
+                weight_r = rj * rho[j] * inv_ri * inv_rhoi
+                weight_z = abs(rj) * rho[j] * inv_ri * inv_rhoi
+                pj_term = p[j] / rho[j]
+                a0 -= (weight_r * pi * inv_rhoi + pj_term) * vol * gw0
+                a1 -= (weight_z * pi * inv_rhoi + pj_term) * vol * gw1
+                flow -= (weight_r * du0 * gw0 + weight_z * du1 * gw1) * vol
+                hoop_sum += (rj - xi0) * gw0 * vol
+                geometric = 0.5 * (xi0 + abs(rj)) * inv_ri
+            else:
+                a0 -= psum * gw0
+                a1 -= psum * gw1
+                a2 -= psum * gw2
             work += 0.5 * psum * udotgw
             # Monaghan artificial viscosity, approaching pairs only
             udotx = du0 * dx0 + du1 * dx1 + du2 * dx2
@@ -136,11 +161,12 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
                 if -mu > mu_max:
                     mu_max = -mu
                 visc = (-alpha * 0.5 * (ci + c[j]) * mu + beta * mu * mu) \
-                    / (0.5 * (rhoi + rho[j])) * mass[j]
+                    / (0.5 * (rhoi + rho[j])) * mass[j] * geometric
                 a0 -= visc * gw0
                 a1 -= visc * gw1
                 a2 -= visc * gw2
                 work += 0.5 * visc * udotgw
+                visc_work += 0.5 * visc * udotgw
             if use_delta and material[j] == mi:
                 if grad_rho_self[j]:
                     gs0 = gi0 + grad_rho[j, 0]
@@ -164,6 +190,14 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
                 s0 += fac * gw0
                 s1 += fac * gw1
                 s2 += fac * gw2
+        if axisym:
+            # the divergence that pairs with the variational forces, and the hoop term
+            # with the same discrete factor as the hoop force
+            a0 += pi * inv_rhoi * inv_ri * hoop_sum
+            u_over_r = vi0 * inv_ri * hoop_sum
+            hoop[t] = u_over_r
+            div = flow + u_over_r
+            work = visc_work - pi * inv_rhoi * div
         drho[t] = -rhoi * div + diffusion
         dv[t, 0] = a0 + gravity[0]
         dv[t, 1] = a1 + gravity[1]

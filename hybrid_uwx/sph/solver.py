@@ -30,6 +30,11 @@ Variable smoothing length (``variable_h``): Benz (1990), dh_i/dt = -(h_i/(d rho_
 drho_i/dt, integrated with the same predictor-corrector, the change per step capped at
 ``max_h_change`` (physics.md 3.5); the neighbour search uses each particle's h.
 
+Coordinates: Cartesian (1D/2D/3D) or axisymmetric (``coordinates = "axisymmetric"``, 2D
+(r, z), particles are rings; the formulation and the axis treatment are in
+``sph.axisymmetric``): the same evaluation with the meridian areas A_j as the weights, the
+hoop terms in the pair loop, mirror images across the axis r = 0 and reflection there.
+
 Far field: symmetry planes (``mirror_lo``/``mirror_hi``) by mirror images; optionally an
 absorbing sponge layer (``sponge_width`` > 0, ``far_field``) on the remaining faces, or on a
 sphere of radius ``sponge_radius`` about ``sponge_centre``.
@@ -39,7 +44,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..eos.core import pressure as eos_pressure, sound_speed as eos_sound_speed
-from . import far_field, operators, shifting
+from . import axisymmetric, far_field, operators, shifting
 from .adaptive_search import find_neighbours_adaptive
 from .equations import fluid_rates
 from .kernels import SUPPORT
@@ -97,6 +102,12 @@ class SPHConfig:
     sponge_strength: float = 10.0
     sponge_radius: float = 0.0
     sponge_centre: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    coordinates: str = "cartesian"
+    axis_floor: float = 0.25
+
+    @property
+    def axisymmetric(self):
+        return self.coordinates == "axisymmetric"
 
 
 def _pad3(a):
@@ -116,6 +127,15 @@ class SPHSolver:
                  mirror=None, flip=None):
         self.state = state
         self.materials = materials
+        if config.coordinates not in ("cartesian", "axisymmetric"):
+            raise ValueError(f"coordinates must be 'cartesian' or 'axisymmetric', got "
+                             f"{config.coordinates!r}")
+        if config.axisymmetric:
+            axisymmetric.check_config(config)
+            # the axis is a mirror face: images at (-r, z) with u_r -> -u_r
+            mirror_lo = list(config.mirror_lo)
+            mirror_lo[axisymmetric.RADIUS] = True
+            config.mirror_lo = tuple(mirror_lo)
         self.config = config
         self.dim = state.dim
         n = state.n
@@ -227,7 +247,8 @@ class SPHSolver:
             C = extend(c)
             fields_ext = np.stack([RHO, P, E, C, V3[:, 0], V3[:, 1], V3[:, 2]], axis=1)
             interp = np.empty((gh.size, 7))
-            mls_interpolate(go, gn, mirror3, h[gh], X, mass / RHO, H, dim, kind == FLUID,
+            mls_interpolate(go, gn, mirror3, h[gh], X, extend(self._weights(s.mass, rho, x)),
+                            H, dim, kind == FLUID,
                             fields_ext, interp)
             rho_m, p_m, e_m, c_m = interp[:, 0], interp[:, 1], interp[:, 2], interp[:, 3]
             # ghosts with no fluid in reach keep the reference state
@@ -246,7 +267,9 @@ class SPHSolver:
         V3 = extend(v3, sign3)
         P = extend(p)
         C = extend(c)
-        volume = mass / RHO
+        volume = extend(self._weights(s.mass, rho, x))
+        # mass in the artificial viscosity: planar (areal) mass in (r, z)
+        visc_mass = RHO * volume if cfg.axisymmetric else mass
         targets = fl
         correction = np.empty((nf, 3, 3))
         indicator = np.empty(nf)
@@ -267,21 +290,30 @@ class SPHSolver:
         de = np.empty(nf)
         shift_sum = np.empty((nf, 3))
         max_mu = np.empty(nf)
+        hoop = np.zeros(nf)
         spacing = h[fl] / cfg.h_over_dx
-        fluid_rates(targets, fo, neighbours, X, V3, RHO, mass, volume, P, C, H, material, kind,
-                    correction, GRAD, own_gradient, dim, cfg.alpha, cfg.beta, cfg.delta,
-                    self._gravity, spacing, cfg.shift_r, want_shift, drho, dv, de,
-                    shift_sum, max_mu)
+        fluid_rates(targets, fo, neighbours, X, V3, RHO, visc_mass, volume, P, C, H, material,
+                    kind, correction, GRAD, own_gradient, dim, cfg.alpha, cfg.beta, cfg.delta,
+                    self._gravity, spacing, cfg.shift_r, want_shift, cfg.axisymmetric,
+                    cfg.axis_floor, drho, dv, de, shift_sum, max_mu, hoop)
         if cfg.sponge_width > 0.0:
             self._sponge(x3, v3, rho, e, drho, dv, de)
         rates = {"drho": drho, "dv": dv[:, :dim], "de": de, "p": p, "c": c, "max_mu": max_mu}
         if cfg.variable_h:
-            # Benz (1990): dh/dt = -(h / (d rho)) drho/dt
-            rates["dh"] = -h[fl] / (dim * rho[fl]) * drho
+            # Benz (1990): dh/dt = -(h / (d rho)) drho/dt; in (r, z) h ~ sqrt(A), whose
+            # rate is -(h/2)((1/rho) drho/dt + u_r/r)
+            rates["dh"] = -h[fl] / (dim * rho[fl]) * (drho + rho[fl] * hoop)
         self._indicator[fl] = indicator
         if want_shift:
             rates.update(indicator=indicator, grad_indicator=grad_lam, shift_sum=shift_sum)
         return rates
+
+    def _weights(self, mass, density, positions):
+        """SPH weights of real particles: m/rho, or the meridian areas m/(2 pi r rho)
+        (images take the weight of the particle they copy)."""
+        if self.config.axisymmetric:
+            return axisymmetric.meridian_area(mass, density, positions[:, 0])
+        return mass / density
 
     def _search(self, qx, qh, sx, sh):
         """Neighbour lists; with a variable h, cells sized for the typical, not the
@@ -368,6 +400,8 @@ class SPHSolver:
         if self.config.shifting:
             x[fl] += self._shift(r2)
         s.position[fl] = x[fl]
+        if self.config.axisymmetric:
+            axisymmetric.reflect_at_axis(s.position, s.velocity)
         self._wrap_periodic()
         self.time += dt
         self.step += 1
@@ -428,7 +462,7 @@ class SPHSolver:
         x = s.position[fl]
         h = s.smoothing_length[fl]
         pressure = f["pressure"][fl]
-        volume = s.mass[fl] / s.density[fl]
+        volume = self._weights(s.mass[fl], s.density[fl], x)
         if any(cfg.periodic[:dim]) or any(cfg.mirror_lo[:dim]) or any(cfg.mirror_hi[:dim]):
             src, img_pos, _ = build_images(x, cfg.domain_lo[:dim], cfg.domain_hi[:dim],
                                            cfg.periodic[:dim], cfg.mirror_lo[:dim],

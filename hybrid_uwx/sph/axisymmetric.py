@@ -1,0 +1,100 @@
+"""Axisymmetric SPH in cylindrical (r, z) coordinates: the formulation and its helpers.
+
+A particle is a ring of mass m_i (the whole ring, kg) at (r_i, z_i) in the meridian
+half-plane r >= 0; coordinate 0 is r, coordinate 1 is z.  Its meridian area is
+A_i = m_i / (2 pi r_i rho_i), and the 2D SPH operators of the meridian plane use the
+weights A_j in place of the Cartesian volumes m_j / rho_j.
+
+**Formulation: the variational (Lagrangian) ring form** of Petschek & Libersky (1993) and
+Garcia-Senz, Relano, Cabezon & Bravo (2009, MNRAS 392:346; physics.md 4b), derived from
+L = sum_i m_i (u_i^2/2 - e_i(rho_i)) with rho_i = eta_i / (2 pi r_i), but with the density
+evolved by its continuity equation (as in the Cartesian delta-SPH scheme) rather than by
+the summation eta_i = sum_j m_j W_ij.  Writing w_ij = r_j rho_j / (r_i rho_i):
+
+* momentum:
+      a_i = -sum_j [w_ij p_i/rho_i + p_j/rho_j] grad W_ij A_j + e_r (p_i / (rho_i r_i)) S_i,
+      S_i = sum_j (r_j - r_i) dW_ij/dr A_j   (= 1 + O(h^2): the discrete d r / d r);
+* continuity:
+      drho_i/dt = rho_i sum_j w_ij (u_i - u_j) . grad W_ij A_j - rho_i S_i u_r,i / r_i
+                  + delta-SPH term (Antuono et al. 2010, 2D meridian form on the A_j);
+* energy: de_i/dt = (p_i / rho_i^2) (drho_i/dt without the delta term) + viscous work.
+
+The pair force and the continuity sum are the variational pair, and the hoop force and
+the hoop term of the continuity carry the same factor S_i, so that pressure work and
+internal energy exchange exactly (semi-discrete energy conservation, and no energy pumped
+into the particles next to the axis, where a hoop term out of step with the force was
+measured to drive an instability of the first column).  Far from the axis w_ij -> rho_j /
+rho_i and the force is the Cartesian variational sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2)
+grad W.  With S_i summed rather than set to 1, a uniform pressure gives exactly zero
+force on a lattice, next to the axis included:
+-(p/(rho r_i)) [sum_j (r_j + r_i) dW/dr A_j - S_i] = -(2 p/rho) sum_j dW/dr A_j = 0.
+The axial pair force is 2 pi A_i A_j (|r_j| rho_j p_i/rho_i + r_i rho_i p_j/rho_j) dW/dz
+(|r| for images, see below), antisymmetric in (i, j), so total axial momentum
+sum_i m_i u_z,i is conserved to round-off; the masses are constant, so the total mass is
+exact.  Further terms:
+
+* artificial viscosity (Monaghan 1992) on the planar masses rho_j A_j, with the pair
+  weight (r_i + |r_j|) / (2 r_i), which keeps the axial viscous forces antisymmetric; the
+  hoop part of the viscous stress is left out (it is O(h) near a shock only);
+* variable smoothing length (Benz 1990) in the meridian plane: h ~ sqrt(A), so
+  dh/dt = -(h/2) [(1/rho) drho/dt + u_r / r];
+* shifting (delta+), the renormalisation matrix and the renormalised density gradient of
+  the delta-SPH term are the 2D ones on the weights A_j.  The continuity sum is left
+  uncorrected (no L_i) so that it stays the variational partner of the force.
+
+Why this form: it conserves what the issue asks (mass, axial momentum) and energy, is the
+form whose axis behaviour is documented (Garcia-Senz et al. 2009), and keeps the
+volumetric density, which the EOS (Mie-Gruneisen, JWL, Tait) needs.
+
+**Axis** (r = 0):
+* mirror particles at (-r_j, z_j) with u_r -> -u_r (the solver's mirror images of the
+  face r = 0, always on), so that kernel sums near the axis are complete; in the radial
+  sums an image carries its signed r_j (r rho is odd across the axis, and S_i stays the
+  derivative of r), in the axial ones |r_j| (so that image pairs keep the axial forces
+  antisymmetric);
+* u_r/r: the limit is taken through the floor 1/r_i -> 1/max(r_i, ``axis_floor`` h_i)
+  (default 0.25, Spheral's floor); on a lattice the first column sits at dr/2 > 0.25 h
+  for h/dr < 2, so the floor only acts on particles that drift onto the axis, where
+  u_r ~ r du_r/dr -> 0 keeps u_r/r bounded;
+* particles that would cross r = 0 are reflected (r -> -r, u_r -> -u_r).
+
+On a uniform (dr, dz) lattice at r = (k + 1/2) dr the ring masses are
+m_i = 2 pi r_i rho_i dr dz, growing linearly with r.
+"""
+import numpy as np
+
+RADIUS = 0  # coordinate index of r
+AXIAL = 1   # coordinate index of z
+
+
+def meridian_area(mass, density, radius):
+    """A = m / (2 pi |r| rho) [m^2] of rings of mass ``mass`` at ``radius``; images at
+    negative r have the area of the ring they mirror."""
+    return mass / (2.0 * np.pi * np.abs(radius) * density)
+
+
+def ring_mass(position, density, area):
+    """Mass [kg] of rings at ``position`` (n, 2) with meridian ``area`` [m^2]."""
+    return 2.0 * np.pi * position[:, RADIUS] * density * area
+
+
+def reflect_at_axis(position, velocity):
+    """Reflect, in place, particles that crossed r = 0 (r -> -r, u_r -> -u_r)."""
+    crossed = position[:, RADIUS] < 0.0
+    if crossed.any():
+        position[crossed, RADIUS] *= -1.0
+        velocity[crossed, RADIUS] *= -1.0
+    return int(crossed.sum())
+
+
+def check_config(config):
+    """Raise ValueError unless ``config`` describes a valid (r, z) run."""
+    if config.dim != 2:
+        raise ValueError(f"axisymmetric runs are 2D (r, z), got dim = {config.dim}")
+    if config.domain_lo[RADIUS] != 0.0:
+        raise ValueError("axisymmetric runs need domain_lo[0] = 0 (the axis r = 0), got "
+                         f"{config.domain_lo[RADIUS]:g}")
+    if config.periodic[RADIUS]:
+        raise ValueError("the radial direction of an axisymmetric run cannot be periodic")
+    if not config.axis_floor > 0.0:
+        raise ValueError(f"axis_floor must be > 0, got {config.axis_floor:g}")
