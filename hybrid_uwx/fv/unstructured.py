@@ -47,7 +47,7 @@ BC_CODES = {"wall": WALL, "symmetry": WALL, "outflow": OUTFLOW, "prescribed": FI
 
 
 # ---- kernels --------------------------------------------------------------------------------
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def primitives(U, W, P, C, kind, params):
     """W = (rho, u_x, u_y, u_z, rho e), P = p, C = c per cell from U."""
     for i in prange(U.shape[0]):
@@ -64,14 +64,14 @@ def primitives(U, W, P, C, kind, params):
         P[i], C[i] = pressure_and_sound_speed(kind, params, rho, rhoe / rho)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _neighbour(face_cells, f, i):
     """The cell across face f from cell i (-1 on an exterior face)."""
     a = face_cells[f, 0]
     return face_cells[f, 1] if a == i else a
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def gradients(W, G, lsq, cc, face_cells, ptr, cell_faces):
     """Least-squares gradients G[i, v] = lsq_i sum_j w_ij (x_j - x_i)(W_j - W_i), w = 1/|dx|^2."""
     for i in prange(W.shape[0]):
@@ -99,7 +99,7 @@ def gradients(W, G, lsq, cc, face_cells, ptr, cell_faces):
                 G[i, v, d] = lsq[i, d, 0] * b0 + lsq[i, d, 1] * b1 + lsq[i, d, 2] * b2
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def limit_gradients(W, G, cc, fc, face_cells, ptr, cell_faces, limiter, eps2):
     """Scale each G[i, v] by its limiter phi in [0, 1]: Barth-Jespersen
     phi = min_f min(1, r_f), r_f = (q_max - q_i)/dq_f or (q_min - q_i)/dq_f, dq_f = G.(x_f - x_i);
@@ -136,7 +136,7 @@ def limit_gradients(W, G, cc, fc, face_cells, ptr, cell_faces, limiter, eps2):
                 G[i, v, d] *= phi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _face_state(W, G, P, C, i, dx, dy, dz, kind, params):
     """(rho, u_x, u_y, u_z, p, c, E) of cell i extrapolated by dx to a face; the cell
     average where the extrapolated state is not physical (rho <= 0, c not finite and > 0)."""
@@ -155,7 +155,7 @@ def _face_state(W, G, P, C, i, dx, dy, dz, kind, params):
     return rho, ux, uy, uz, p, c, rhoe + 0.5 * rho * (ux * ux + uy * uy + uz * uz)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _ghost_state(code, rho, ux, uy, uz, p, c, e_tot, nx, ny, nz, sv, oblique, kind, params):
     """Outside state of an exterior face (outward normal n) from the inside face state
     (rho, u, p, c, E).  Wall: the mirror image (|u| and so E unchanged).  Outflow: the inside
@@ -206,7 +206,7 @@ def _ghost_state(code, rho, ux, uy, uz, p, c, e_tot, nx, ny, nz, sv, oblique, ki
     return rho, ux, uy, uz, p, c, e_tot
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def face_fluxes(W, G, P, C, cc, fc, fn, face_cells, bc_code, bc_state, oblique, F,
                 flux_kind, kind, params):
     """F[f] = numerical flux through face f in the direction of its normal (per unit area)."""
@@ -236,7 +236,7 @@ def face_fluxes(W, G, P, C, cc, fc, fn, face_cells, bc_code, bc_state, oblique, 
         F[f, 4] = f4
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def residual(F, P, area, fn, vol, ptr, cell_faces, cell_face_sign, R):
     """R_i = -(1/V_i) sum_f s_if A_f (F_f - p_i n_f [momentum]) (module docstring)."""
     for i in prange(vol.shape[0]):
@@ -262,7 +262,7 @@ def residual(F, P, area, fn, vol, ptr, cell_faces, cell_face_sign, R):
         R[i, 4] = r4 * inv
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def stage_update(U_out, U0, U1, R, a, dt):
     """U_out = a U0 + (1 - a)(U1 + dt R) (one SSP-RK2 stage)."""
     b = 1.0 - a
@@ -271,7 +271,7 @@ def stage_update(U_out, U0, U1, R, a, dt):
             U_out[i, v] = a * U0[i, v] + b * (U1[i, v] + dt * R[i, v])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def max_rate(W, C, area, fn, vol, ptr, cell_faces):
     """max_i sum_f A_f (|u_i.n_f| + c_i) / (2 V_i): the inverse CFL time step [1/s]."""
     rate = 0.0
