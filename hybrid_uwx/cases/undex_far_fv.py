@@ -16,7 +16,8 @@ def build(case):
     profile, t_start = profile_from_spherical1d(case["start_radius_over_r0"] * CHARGE_RADIUS)
     far = make_undex_far_field(case["geometry"], None, case["dx"], initial_profile=profile,
                                outer_radius=case["outer_radius_over_r0"] * CHARGE_RADIUS,
-                               t_start=t_start, cfl=case["cfl"])
+                               t_start=t_start, cfl=case["cfl"],
+                               subdivisions=case["initial_subcells"])
     gauges = {name: tuple(float(v) for v in point) for name, point in zip(far.gauge_names, far.gauge_points)}
     return far.solver, gauges
 

@@ -18,6 +18,13 @@ single-material, so inside the product bubble the water state of the first water
 extended to the centre (the bubble then acts as a water core at the interface pressure;
 all geometries receive the same data, so their comparison is unaffected).
 ``analytic_pulse`` is a spherical shock-like pulse for fast tests.
+
+Each cell starts from the mean of the conserved variables of the profile over the cell
+(``cell_average_state``), not from the profile at the cell centre: the remapped shock is
+sharp (a few 0.2 mm Lagrangian cells), and centre values put its discrete front up to half a
+cell off, by a different amount along a grid axis and a grid diagonal (at 4 mm the 1D grid
+then held 4 % more energy than the profile, the axisymmetric 1 %, and the axis gauge arrived
+1.2 % late; see validation/fv_far_field/RESULTS.md).
 """
 from dataclasses import dataclass, field
 
@@ -82,6 +89,109 @@ def profile_from_spherical1d(start_radius, cell_size=2.0e-4, **charge_kw):
     return profile, ref.time
 
 
+def _subcell_points(edges, radial_power, subdivisions):
+    """Midpoints and volume fractions of ``subdivisions`` equal sub-intervals of every cell
+    of one axis, both (n, m): the fraction of a sub-interval [a, b] is its exact measure
+    (b^(k+1) - a^(k+1)) / (k + 1) over the cell's, k = radial_power (2 for a spherical
+    radius, 1 for the axisymmetric r, 0 for a planar axis)."""
+    lo, hi = edges[:-1, None], edges[1:, None]
+    cuts = lo + (hi - lo) * np.linspace(0.0, 1.0, subdivisions + 1)[None, :]
+    k = radial_power + 1
+    measure = (cuts[:, 1:] ** k - cuts[:, :-1] ** k) / k
+    return 0.5 * (cuts[:, 1:] + cuts[:, :-1]), measure / measure.sum(axis=1, keepdims=True)
+
+
+def _extreme_points(mesh, pick):
+    """Per axis, the coordinate of each cell nearest to (pick = np.minimum) or farthest from
+    (np.maximum) the origin, as one-point (centres, fractions) tables for _conserved_means;
+    with coordinates >= 0 the cell's nearest and farthest points from the charge are these."""
+    out = []
+    for edges in mesh.edges:
+        a, b = np.abs(edges[:-1]), np.abs(edges[1:])
+        x = pick(a, b)
+        if pick is np.minimum:
+            x = np.where(edges[:-1] * edges[1:] < 0.0, 0.0, x)
+        out.append((x[:, None], np.ones((x.size, 1))))
+    return out
+
+
+def _conserved_means(profile, kind, params, axes, index, chunk_points=2 ** 21):
+    """Means of (rho, rho u (ndim), E) over the cells ``index`` (n, ndim) of a radial profile,
+    by the sub-points of ``axes`` (per axis: centres (n_d, m), fractions (n_d, m))."""
+    from .eos_bridge import specific_energy_array
+    nd = index.shape[1]
+    m = axes[0][0].shape[1]
+    out = np.empty((index.shape[0], nd + 2))
+    step = max(1, chunk_points // m ** nd)
+    for start in range(0, index.shape[0], step):  # chunks of cells bound the memory
+        idx = index[start:start + step]
+        n = idx.shape[0]
+        coords = np.empty((n,) + (m,) * nd + (nd,))
+        w = np.ones((n,) + (m,) * nd)
+        for d in range(nd):
+            shape = [n] + [1] * nd
+            shape[1 + d] = m
+            coords[..., d] = axes[d][0][idx[:, d]].reshape(shape)
+            w = w * axes[d][1][idx[:, d]].reshape(shape)
+        coords = coords.reshape(n, -1, nd)
+        w = w.reshape(n, -1)
+        radius = np.sqrt(np.sum(coords ** 2, axis=-1))
+        rho, u_r, p = (np.asarray(v, dtype=float).ravel() for v in profile(radius.ravel()))
+        e = specific_energy_array(kind, params, rho, p).reshape(w.shape)
+        rho = rho.reshape(w.shape)
+        u_r = u_r.reshape(w.shape)
+        unit = np.divide(coords, radius[..., None], out=np.zeros_like(coords),
+                         where=radius[..., None] > 0)
+        out[start:start + n, 0] = np.sum(w * rho, axis=1)
+        out[start:start + n, 1:nd + 1] = np.sum((w * rho * u_r)[..., None] * unit, axis=1)
+        out[start:start + n, nd + 1] = np.sum(w * rho * (e + 0.5 * u_r ** 2), axis=1)
+    return out
+
+
+def cell_average_state(mesh, profile, kind, params, subdivisions=16, tolerance=1e-4):
+    """Initial state of every cell as the cell mean of the conserved variables
+    (rho, rho u, E = rho e + rho |u|^2 / 2) of a radial profile (rho, u_r, p)(R), R = |x|.
+
+    A finite-volume cell holds the mean of the conserved variables (LeVeque 2002, sec. 4.1);
+    values sampled at cell centres instead put a sharp front anywhere within a cell, at a
+    different place along a grid axis and a grid diagonal, and give the grid a different
+    mass and energy from the profile's.  The means are midpoint rules over equal sub-cells
+    with their exact measure (r^2 dr, r dr dz or dx dy dz): 2 per axis in every cell, and
+    ``subdivisions`` per axis in the cells where the 2-point and 1-point means, or the values
+    at the cell's nearest and farthest points and its centre (second difference), differ by
+    more than ``tolerance`` times the range of that variable over the grid (the cells a
+    front crosses).  Error: O((dx/2)^2) where the profile is smooth, O(dx/subdivisions) of a jump's
+    share of a cell it crosses.  Returns (density (n,), velocity (n, ndim), pressure (n,))
+    in cell C order.
+    """
+    from .eos_bridge import pressure_array
+    nd = mesh.ndim
+    power = {"spherical": 2, "cylindrical": 1, "axisymmetric": 1}.get(mesh.geometry, 0)
+
+    def axes(m):
+        return [_subcell_points(mesh.edges[d], power if d == 0 else 0, m) for d in range(nd)]
+
+    shape = [len(mesh.edges[d]) - 1 for d in range(nd)]
+    index = np.stack([g.ravel() for g in np.meshgrid(*map(np.arange, shape), indexing="ij")],
+                     axis=1)
+    centre = _conserved_means(profile, kind, params, axes(1), index)
+    means = _conserved_means(profile, kind, params, axes(2), index)
+    span = np.maximum(np.ptp(means, axis=0), 1e-300)
+    rough = np.any(np.abs(means - centre) > tolerance * span, axis=1)
+    # a jump close to a cell's nearest or farthest point can miss all of its sample points;
+    # the second difference of the profile over the cell's radius range [R_min, R_max] sees it
+    near = _conserved_means(profile, kind, params, _extreme_points(mesh, np.minimum), index)
+    far = _conserved_means(profile, kind, params, _extreme_points(mesh, np.maximum), index)
+    rough |= np.any(np.abs(near + far - 2.0 * centre) > tolerance * span, axis=1)
+    if subdivisions > 2 and rough.any():
+        means[rough] = _conserved_means(profile, kind, params, axes(subdivisions),
+                                        index[rough])
+    rho = means[:, 0]
+    vel = means[:, 1:nd + 1] / rho[:, None]
+    e = means[:, nd + 1] / rho - 0.5 * np.sum(vel ** 2, axis=1)
+    return rho, vel, pressure_array(kind, params, rho, e)
+
+
 @dataclass
 class UndexFarField:
     """A ready FV solver with its gauges: names, points (m, 3), radii; ``record`` samples."""
@@ -124,13 +234,15 @@ class UndexFarField:
 
 def make_undex_far_field(geometry, start_radius, dx, initial_profile=None, outer_radius=None,
                          material=None, p_ambient=AMBIENT_PRESSURE, t_start=0.0, cfl=0.5,
-                         limiter="mc", charge_radius=CHARGE_RADIUS):
+                         limiter="mc", charge_radius=CHARGE_RADIUS, subdivisions=16):
     """FV far field in ``geometry`` ("spherical1d", "axisym", "octant3d") with spacing dx [m].
 
     initial_profile : callable r -> (rho, u_r, p); default ``profile_from_spherical1d`` (the
         1D Lagrangian TNT reference remapped when its shock is at ``start_radius``).
     outer_radius : default 1.25 * 9 r0 (just beyond the outer gauge).
     material : (kind, params) of the water; default Mie-Gruneisen.
+    subdivisions : sub-cells per axis of the cell means of the initial state in the cells a
+        front crosses (``cell_average_state``); 0 samples the profile at the cell centres.
     """
     kind, params = material or water_mie_gruneisen()
     if initial_profile is None:
@@ -158,11 +270,14 @@ def make_undex_far_field(geometry, start_radius, dx, initial_profile=None, outer
         dirs = {"diagonal": np.ones(3) / np.sqrt(3.0), "axis": np.array([1.0, 0.0, 0.0])}
     else:
         raise ValueError("geometry must be spherical1d, axisym or octant3d")
-    pos = mesh.cell_positions()
-    r = np.linalg.norm(pos, axis=1)
-    rho, u_r, p = initial_profile(r)
-    unit = np.divide(pos, r[:, None], out=np.zeros_like(pos), where=r[:, None] > 0)
-    vel = unit[:, :mesh.ndim] * np.asarray(u_r)[:, None]
+    if subdivisions:
+        rho, vel, p = cell_average_state(mesh, initial_profile, kind, params, subdivisions)
+    else:  # point values at the cell centres
+        pos = mesh.cell_positions()
+        r = np.linalg.norm(pos, axis=1)
+        rho, u_r, p = initial_profile(r)
+        unit = np.divide(pos, r[:, None], out=np.zeros_like(pos), where=r[:, None] > 0)
+        vel = unit[:, :mesh.ndim] * np.asarray(u_r)[:, None]
     solver = FVSolver(mesh, kind, params, rho, vel, p, boundaries=bcs, cfl=cfl,
                       limiter=limiter, time=t_start)
     names, points, radii = [], [], []

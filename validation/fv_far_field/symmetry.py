@@ -1,0 +1,181 @@
+"""UNDEX far field, symmetry: 2D axisymmetric and 3D octant runs against the 1D spherical run.
+
+All runs start from the same remap of the 1D Lagrangian TNT reference (0.04 kg, shock at
+5 r0, ``profile_from_spherical1d``) with cell-mean initial states, and read the gauges at
+R/r0 = 7 and 9 on the grid axis and the grid diagonal.  The acceptance (issue 5): within 2 %
+in peak overpressure and 1 % in half-peak arrival time of the 1D spherical run at the same
+spacing.
+
+The multi-D time step is cfl dx / (ndim (|u| + c)) (unsplit CFL), 1/2 or 1/3 of the 1D step
+at the same cfl, and the 1D peak still changes 2 % between cfl 0.5 and 0.25 at 4 mm.  Each
+comparison therefore runs the 1D reference at cfl / ndim, the same time step as the run it is
+compared with (same spacing, same step: only the geometry differs); the table also gives the
+1D run at the case's cfl 0.5.
+
+    NUMBA_NUM_THREADS=1 python validation/fv_far_field/symmetry.py \
+        [--axisym 0.004 0.002 0.001] [--octant3d 0.004] [--reduced-octant3d 0.002]
+
+``--reduced-octant3d`` spacings run on a smaller domain (outer radius 8.5 r0, 26 us, the 7 r0
+gauges only) so that a 3D run at 2 mm fits in minutes; its 1D and axisymmetric partners run
+on the same domain.  Writes RESULTS.md and histories.png beside this file.
+"""
+import argparse
+import datetime
+import os
+import platform
+import subprocess
+import time
+from pathlib import Path
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from hybrid_uwx.fv.undex import CHARGE_RADIUS, make_undex_far_field, profile_from_spherical1d
+
+HERE = Path(__file__).resolve().parent
+CFL = 0.5
+NDIM = {"spherical1d": 1, "axisym": 2, "octant3d": 3}
+FULL = {"outer_r0": 11.25, "duration": 50e-6, "gauges": ("7r0", "9r0")}
+REDUCED = {"outer_r0": 8.5, "duration": 26e-6, "gauges": ("7r0",)}
+
+
+def run(geometry, dx, profile, t_start, domain, cfl=CFL):
+    """One run: gauge metrics {name: (peak Pa, arrival s)}, histories (t, p), wall s."""
+    wall = time.perf_counter()
+    far = make_undex_far_field(geometry, None, dx, initial_profile=profile, t_start=t_start,
+                               outer_radius=domain["outer_r0"] * CHARGE_RADIUS, cfl=cfl)
+    times, samples = far.run(t_start + domain["duration"])
+    wall = time.perf_counter() - wall
+    assert far.solver.health() is None, far.solver.health()
+    history = {name: samples[:, g] for g, name in enumerate(far.gauge_names)}
+    return far.gauge_metrics(), times, history, wall, far.solver.mesh.n_cells
+
+
+def compare(geometry, dx, profile, t_start, domain, log):
+    """Rows of the table for one geometry and spacing, and the histories to draw."""
+    multi = run(geometry, dx, profile, t_start, domain)
+    same_dt = run("spherical1d", dx, profile, t_start, domain, cfl=CFL / NDIM[geometry])
+    default = run("spherical1d", dx, profile, t_start, domain)
+    rows = []
+    for gauge in domain["gauges"]:
+        p1, t1 = same_dt[0][f"{gauge}_radius"]
+        p0, t0 = default[0][f"{gauge}_radius"]
+        for direction in ("axis", "diagonal"):
+            p, t = multi[0][f"{gauge}_{direction}"]
+            rows.append((dx, domain["outer_r0"], geometry, gauge, direction, p1, t1, p, t,
+                         100 * (p / p1 - 1), 100 * (t / t1 - 1),
+                         100 * (p / p0 - 1), 100 * (t / t0 - 1)))
+            log(f"dx {dx * 1e3:g} mm {geometry} {gauge} {direction}: 1D {p1 / 1e6:.1f} MPa "
+                f"{t1 * 1e6:.2f} us, run {p / 1e6:.1f} MPa {t * 1e6:.2f} us: "
+                f"{rows[-1][9]:+.2f} % / {rows[-1][10]:+.2f} %")
+    info = {"geometry": geometry, "dx": dx, "cells": multi[4], "wall": multi[3],
+            "wall_1d": same_dt[3] + default[3], "domain": domain}
+    return rows, info, (multi, same_dt)
+
+
+def draw(histories, path):
+    """Pressure histories of the finest run of each geometry at its gauges."""
+    fig, axes = plt.subplots(1, len(histories), figsize=(6 * len(histories), 4.5),
+                             squeeze=False)
+    for ax, ((geometry, dx), (multi, ref)) in zip(axes[0], histories.items()):
+        t1, h1 = ref[1], ref[2]
+        t, h = multi[1], multi[2]
+        for gauge, colour in (("7r0", "C0"), ("9r0", "C3")):
+            if f"{gauge}_radius" not in h1:
+                continue
+            ax.plot(t1 * 1e6, (h1[f"{gauge}_radius"] - 1e5) / 1e6, "-", color="k", lw=1.0,
+                    label=f"1D spherical, {gauge}")
+            ax.plot(t * 1e6, (h[f"{gauge}_axis"] - 1e5) / 1e6, "--", color=colour,
+                    label=f"{geometry} axis, {gauge}")
+            ax.plot(t * 1e6, (h[f"{gauge}_diagonal"] - 1e5) / 1e6, ":", color=colour, lw=2,
+                    label=f"{geometry} diagonal, {gauge}")
+        ax.set_title(f"{geometry}, dx = {dx * 1e3:g} mm (1D at the same time step)")
+        ax.set_xlabel("time after detonation [us]")
+        ax.set_ylabel("overpressure [MPa]")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+def _commit():
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=HERE, text=True,
+                              capture_output=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--axisym", type=float, nargs="*", default=[0.004, 0.002, 0.001])
+    ap.add_argument("--octant3d", type=float, nargs="*", default=[0.004])
+    ap.add_argument("--reduced-octant3d", type=float, nargs="*", default=[0.002])
+    ap.add_argument("--out", default=str(HERE))
+    args = ap.parse_args()
+    out = Path(args.out)
+    load_before = os.getloadavg()
+    started = time.perf_counter()
+    wall = time.perf_counter()
+    profile, t_start = profile_from_spherical1d(5.0 * CHARGE_RADIUS)
+    wall_profile = time.perf_counter() - wall
+    plan = [("axisym", dx, FULL) for dx in args.axisym]
+    plan += [("octant3d", dx, FULL) for dx in args.octant3d]
+    for dx in args.reduced_octant3d:
+        plan += [("axisym", dx, REDUCED), ("octant3d", dx, REDUCED)]
+    rows, infos, histories = [], [], {}
+    for geometry, dx, domain in plan:
+        r, info, hist = compare(geometry, dx, profile, t_start, domain, print)
+        rows += r
+        infos.append(info)
+        if domain is FULL:
+            key = (geometry, dx)
+            finer = [k for k in histories if k[0] == geometry and k[1] < dx]
+            if not finer:
+                histories = {k: v for k, v in histories.items() if k[0] != geometry}
+                histories[key] = hist
+    load_after = os.getloadavg()
+    draw(histories, out / "histories.png")
+    lines = [
+        "# UNDEX far field, symmetry: axisymmetric and 3D octant vs 1D spherical",
+        "",
+        f"Run {datetime.datetime.now():%Y-%m-%d %H:%M} on {platform.node()} "
+        f"({os.cpu_count()} cores, NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', 'all')}), "
+        f"commit {_commit()}; load average {load_before[0]:.1f} at the start, "
+        f"{load_after[0]:.1f} at the end (the machine is shared: wall times are not "
+        f"benchmarks); total {time.perf_counter() - started:.0f} s.",
+        "",
+        f"Initial state: the 1D Lagrangian reference (0.2 mm cells) remapped at t = "
+        f"{t_start * 1e6:.2f} us when its shock is at 5 r0 (r0 = {CHARGE_RADIUS * 1e3:.2f} mm), "
+        f"cell means of the conserved variables (16 sub-cells per axis where the front "
+        f"crosses a cell); profile {wall_profile:.0f} s.  Scheme: MUSCL (MC limiter, "
+        f"characteristic), HLLC, SSP-RK2, cfl {CFL} of the unsplit rate.  Peak: largest "
+        f"gauge sample (every step); arrival: half-peak crossing, time after detonation.",
+        "",
+        "Percent differences: to the 1D run at the same time step (cfl 0.5 / ndim), then "
+        "to the 1D run at cfl 0.5.  Acceptance: |peak| <= 2 %, |arrival| <= 1 %.",
+        "",
+        "| dx | domain | geometry | gauge | direction | 1D peak MPa | 1D arrival us | "
+        "peak MPa | arrival us | peak % | arrival % | meets | peak % (1D cfl 0.5) | "
+        "arrival % (1D cfl 0.5) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for dx, outer_r0, geometry, gauge, direction, p1, t1, p, t, dp, dt, dp0, dt0 in rows:
+        ok = "yes" if abs(dp) <= 2 and abs(dt) <= 1 else "**no**"
+        lines.append(f"| {dx * 1e3:g} mm | {outer_r0:g} r0 | {geometry} | {gauge} | "
+                     f"{direction} | {p1 / 1e6:.1f} | {t1 * 1e6:.2f} | {p / 1e6:.1f} | "
+                     f"{t * 1e6:.2f} | {dp:+.2f} | {dt:+.2f} | {ok} | {dp0:+.2f} | {dt0:+.2f} |")
+    lines += ["", "| dx | domain | geometry | cells | wall s | wall s, both 1D runs |",
+              "|---|---|---|---|---|---|"]
+    for i in infos:
+        lines.append(f"| {i['dx'] * 1e3:g} mm | {i['domain']['outer_r0']:g} r0 | "
+                     f"{i['geometry']} | {i['cells']} | {i['wall']:.0f} | {i['wall_1d']:.0f} |")
+    lines += ["", "![pressure histories](histories.png)", ""]
+    (out / "RESULTS.md").write_text("\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
