@@ -1,33 +1,45 @@
 """UNDEX far field: axisymmetric and 3D runs against the 1D spherical run at the same spacing.
 
-Measured (analytic pulse, 300 MPa at 5 r0; peak overpressure / half-peak arrival):
-dx = 4 mm  1D 138.1 MPa / 18.64 us at 7 r0; axisym axis 141.9 / 18.64, diagonal 152.4 / 19.26;
-           octant3d axis 142.4 / 18.68, diagonal 157.0 / 19.44
-dx = 2 mm  1D 159.7 / 19.22; axisym axis 162.6 / 19.24, diagonal 169.5 / 19.45
-dx = 1 mm  1D 175.3 / 19.46; axisym axis 177.2 / 19.47, diagonal 180.7 / 19.53
-The shock is under-resolved at these spacings (the 1D peak itself still rises 16 % and 10 %
-per halving); along a grid diagonal the front is resolved at dx/sqrt(2) in its normal
-direction, so its peak is higher, and that mismatch halves with dx.
+Measured (validation/fv_far_field/RESULTS.md: the remapped 1D TNT reference at 5 r0, cell-mean
+initial state, the 1D run at the multi-D time step), peak / arrival difference to 1D at 7 r0:
+axisym axis +0.5/-0.5 % (4 mm), +0.3/-0.2 % (2 mm), +0.2/-0.1 % (1 mm); axisym diagonal
++7.2/+0.8 %, +3.8/+0.3 %, +2.1/+0.1 %; octant3d at 4 mm axis +0.5/-0.5 %, diagonal +10/+1.1 %.
+The diagonal excess is the direction dependence of the dimension-by-dimension scheme's
+dissipation (an oblique front is captured over fewer normal lengths); it falls at first order
+in dx.
 """
 import numpy as np
 import pytest
 
-from hybrid_uwx.fv.undex import CHARGE_RADIUS, analytic_pulse, make_undex_far_field
+from hybrid_uwx.fv.undex import (CHARGE_RADIUS, analytic_pulse, make_undex_far_field,
+                                 profile_from_spherical1d)
 
-T_END = 45e-6
+DURATION = 50e-6  # s after the remap: the shock passes 9 r0 and its peak
+NDIM = {"spherical1d": 1, "axisym": 2, "octant3d": 3}
 
 
-def _metrics(geometry, dx):
-    ff = make_undex_far_field(geometry, 5 * CHARGE_RADIUS, dx, analytic_pulse(5 * CHARGE_RADIUS))
-    ff.run(T_END)
+@pytest.fixture(scope="module")
+def remapped():
+    """The 1D Lagrangian TNT reference remapped when its shock is at 5 r0."""
+    return profile_from_spherical1d(5 * CHARGE_RADIUS)
+
+
+def _metrics(remapped, geometry, dx, time_step_of=None):
+    """Gauge metrics of one run; ``time_step_of`` a geometry whose unsplit CFL step
+    (cfl / ndim) the run takes, so that a 1D run compares at the multi-D time step."""
+    profile, t_start = remapped
+    cfl = 0.5 / NDIM[time_step_of or geometry]
+    ff = make_undex_far_field(geometry, None, dx, initial_profile=profile, t_start=t_start,
+                              cfl=cfl)
+    ff.run(t_start + DURATION)
     assert ff.solver.health() is None
     return ff.gauge_metrics()
 
 
-def test_initial_state_is_the_same_radial_profile_in_every_geometry():
+def test_centre_sampled_initial_state_is_the_radial_profile_in_every_geometry():
     profile = analytic_pulse(5 * CHARGE_RADIUS)
     for geometry in ("spherical1d", "axisym", "octant3d"):
-        ff = make_undex_far_field(geometry, 5 * CHARGE_RADIUS, 0.01, profile)
+        ff = make_undex_far_field(geometry, 5 * CHARGE_RADIUS, 0.01, profile, subdivisions=0)
         f = ff.solver.fields()
         r = np.linalg.norm(f["position"], axis=1)
         rho, u_r, p = profile(r)
@@ -36,12 +48,49 @@ def test_initial_state_is_the_same_radial_profile_in_every_geometry():
         assert np.allclose(radial, u_r, rtol=1e-12, atol=1e-12)
 
 
+FRONT_RADIUS = 0.0937  # m, off the 1 cm grid's faces
+INSIDE, OUTSIDE = (1010.0, 5.0, 3.0e7), (1000.0, 0.0, 1.0e5)  # (rho, u_r, p)
+
+
+def _step_profile(r):
+    inside = np.asarray(r, dtype=float) < FRONT_RADIUS
+    return tuple(np.where(inside, a, b) for a, b in zip(INSIDE, OUTSIDE))
+
+
+@pytest.mark.parametrize("geometry,domain_volume,ball_fraction",
+                         [("spherical1d", 4.0 / 3.0 * np.pi, 1.0),
+                          ("axisym", np.pi, 0.5), ("octant3d", 1.0, 0.125)])
+def test_cell_means_hold_the_mass_and_energy_of_a_sharp_spherical_front(
+        geometry, domain_volume, ball_fraction):
+    """A jump at R_s: the grid's mass and energy are rho_out V + (rho_in - rho_out) V_ball
+    (exact volumes), to the midpoint rule's bound: the sub-cells the front crosses,
+    |error| <= jump * A_front * sqrt(ndim) dx / m."""
+    from hybrid_uwx.eos.materials import water_mie_gruneisen
+    from hybrid_uwx.fv.eos_bridge import specific_energy
+    kind, params = water_mie_gruneisen()
+    length, dx, m = 0.2, 0.01, 16
+    ff = make_undex_far_field(geometry, None, dx, initial_profile=_step_profile,
+                              outer_radius=length, subdivisions=m)
+    ndim = ff.solver.ndim
+    volume = domain_volume * length ** 3
+    ball = ball_fraction * 4.0 / 3.0 * np.pi * FRONT_RADIUS ** 3
+    area = ball_fraction * 4.0 * np.pi * FRONT_RADIUS ** 2
+    energy = [rho * specific_energy(kind, params, rho, p) + 0.5 * rho * u * u
+              for rho, u, p in (INSIDE, OUTSIDE)]
+    got = ff.solver.diagnostics()
+    for name, (inner, outer) in (("mass", (INSIDE[0], OUTSIDE[0])), ("energy", energy)):
+        exact = outer * volume + (inner - outer) * ball
+        bound = abs(inner - outer) * area * np.sqrt(ndim) * dx / m
+        assert abs(got[name] - exact) <= bound, (name, got[name] - exact, bound)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("geometry,dx", [("axisym", 0.002), ("axisym", 0.001),
                                          ("octant3d", 0.004)])
-def test_axis_gauges_match_spherical_1d_within_2_percent_peak_1_percent_arrival(geometry, dx):
-    ref = _metrics("spherical1d", dx)
-    multi = _metrics(geometry, dx)
+def test_axis_gauges_match_spherical_1d_within_2_percent_peak_1_percent_arrival(
+        remapped, geometry, dx):
+    ref = _metrics(remapped, "spherical1d", dx, time_step_of=geometry)
+    multi = _metrics(remapped, geometry, dx)
     for ratio in ("7r0", "9r0"):
         p1, t1 = ref[f"{ratio}_radius"]
         p, t = multi[f"{ratio}_axis"]
@@ -50,12 +99,15 @@ def test_axis_gauges_match_spherical_1d_within_2_percent_peak_1_percent_arrival(
 
 
 @pytest.mark.slow
-def test_diagonal_gauge_mismatch_falls_with_spacing():
+def test_diagonal_gauge_mismatch_falls_at_first_order_with_spacing(remapped):
+    """The diagonal excess is the scheme's direction-dependent dissipation, O(dx): halving dx
+    must cut it by 0.6 or more, an observed order of at least 0.74 (measured 7.2 % -> 3.8 %
+    at 7 r0, order 0.92)."""
     errors = []
     for dx in (0.004, 0.002):
-        ref = _metrics("spherical1d", dx)
-        multi = _metrics("axisym", dx)
+        ref = _metrics(remapped, "spherical1d", dx, time_step_of="axisym")
+        multi = _metrics(remapped, "axisym", dx)
         errors.append(max(abs(multi[f"{r}_diagonal"][0] / ref[f"{r}_radius"][0] - 1)
                           for r in ("7r0", "9r0")))
     print("diagonal peak mismatch", errors)
-    assert errors[1] < 0.75 * errors[0]
+    assert errors[1] < 0.6 * errors[0]
