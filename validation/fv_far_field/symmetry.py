@@ -17,7 +17,8 @@ compared with (same spacing, same step: only the geometry differs); the table al
 
 ``--reduced-octant3d`` spacings run on a smaller domain (outer radius 8.5 r0, 26 us, the 7 r0
 gauges only) so that a 3D run at 2 mm fits in minutes; its 1D and axisymmetric partners run
-on the same domain.  Writes RESULTS.md and histories.png beside this file.
+on the same domain (the grid then has a slightly different spacing: n = round(R / dx)), as
+do the ``--reduced-axisym`` spacings.  Writes RESULTS.md and histories.png beside this file.
 """
 import argparse
 import datetime
@@ -67,9 +68,9 @@ def compare(geometry, dx, profile, t_start, domain, log):
             rows.append((dx, domain["outer_r0"], geometry, gauge, direction, p1, t1, p, t,
                          100 * (p / p1 - 1), 100 * (t / t1 - 1),
                          100 * (p / p0 - 1), 100 * (t / t0 - 1)))
-            log(f"dx {dx * 1e3:g} mm {geometry} {gauge} {direction}: 1D {p1 / 1e6:.1f} MPa "
+            log(f"dx {dx * 1e3:g} mm {domain['outer_r0']:g} r0 {geometry} {gauge} {direction}: 1D {p1 / 1e6:.1f} MPa "
                 f"{t1 * 1e6:.2f} us, run {p / 1e6:.1f} MPa {t * 1e6:.2f} us: "
-                f"{rows[-1][9]:+.2f} % / {rows[-1][10]:+.2f} %")
+                f"{rows[-1][9]:+.2f} % / {rows[-1][10]:+.2f} %", flush=True)
     info = {"geometry": geometry, "dx": dx, "cells": multi[4], "wall": multi[3],
             "wall_1d": same_dt[3] + default[3], "domain": domain}
     return rows, info, (multi, same_dt)
@@ -113,6 +114,7 @@ def main():
     ap.add_argument("--axisym", type=float, nargs="*", default=[0.004, 0.002, 0.001])
     ap.add_argument("--octant3d", type=float, nargs="*", default=[0.004])
     ap.add_argument("--reduced-octant3d", type=float, nargs="*", default=[0.002])
+    ap.add_argument("--reduced-axisym", type=float, nargs="*", default=[0.0005])
     ap.add_argument("--out", default=str(HERE))
     args = ap.parse_args()
     out = Path(args.out)
@@ -125,6 +127,7 @@ def main():
     plan += [("octant3d", dx, FULL) for dx in args.octant3d]
     for dx in args.reduced_octant3d:
         plan += [("axisym", dx, REDUCED), ("octant3d", dx, REDUCED)]
+    plan += [("axisym", dx, REDUCED) for dx in args.reduced_axisym]
     rows, infos, histories = [], [], {}
     for geometry, dx, domain in plan:
         r, info, hist = compare(geometry, dx, profile, t_start, domain, print)
