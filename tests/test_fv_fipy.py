@@ -92,16 +92,34 @@ def test_user_predicate_groups_take_faces_from_fipy_sets():
 RESOLUTIONS = (100, 200, 400, 800)
 
 
-def test_sod_on_fipy_grid1d_converges_at_order_08_and_stays_positive():
+# (left, right) states, material and end time of the two shock tubes of issue 5: Sod's and
+# the stiffened-gas water column of Saurel & Abgrall (1999), interface at 0.7, 1e9 | 1e5 Pa
+TUBES = {
+    "sod": (SOD_LEFT, SOD_RIGHT, 0.5, 0.2, IDEAL_GAS, ideal_gas_params(1.4)),
+    "water": (Side(1000.0, 0.0, 1.0e9, 4.4, 6.0e8), Side(1000.0, 0.0, 1.0e5, 4.4, 6.0e8), 0.7,
+              1.0e-4, STIFFENED_GAS, stiffened_gas_params(4.4, 6.0e8)),
+}
+
+
+@pytest.mark.parametrize("preset", sorted(TUBES))
+def test_shock_tube_on_fipy_grid1d_converges_at_order_08_and_stays_positive(preset):
+    left, right, x0, t_end, kind, params = TUBES[preset]
     errors = []
     for n in RESOLUTIONS:
-        solver = _sod_solver(fipy.Grid1D(nx=n, dx=1.0 / n))
-        solver.run(0.2)
-        err, f = _sod_l1(solver)
-        errors.append(err)
+        fm = from_fipy(fipy.Grid1D(nx=n, dx=1.0 / n))
+        x = fm.cell_centres[:, 0]
+        is_left = x < x0
+        solver = UnstructuredFVSolver(fm, kind, params,
+                                      np.where(is_left, left.density, right.density),
+                                      np.zeros(n), np.where(is_left, left.pressure, right.pressure),
+                                      boundaries=OUTFLOW_X)
+        solver.run(t_end)
+        f = solver.fields()
+        exact = solution(left, right, x, t_end, x0)["density"]
+        errors.append(float(np.mean(np.abs(f["density"] - exact))))
         assert f["density"].min() > 0.0 and f["pressure"].min() > 0.0
     order = _observed_order(RESOLUTIONS, errors)
-    print(f"Sod on Grid1D: L1(rho) {errors}, observed order {order:.3f}")
+    print(f"{preset} on Grid1D: L1(rho) {errors}, observed order {order:.3f}")
     assert order >= 0.8
 
 
@@ -256,6 +274,22 @@ def test_spherical_pulse_on_cylindrical_grid2d_is_second_order():
     order = _observed_order(cells, errors)
     print(f"spherical pulse on (r, z): L1 {errors}, order {order:.3f}")
     assert order >= 1.8
+
+
+def test_nonreflecting_boundary_passes_a_plane_pulse_at_normal_incidence():
+    """A right-going simple acoustic wave (u' = p'/(rho c)) leaves through the far-field face;
+    what is left in the tube is the reflection: below 2 % of the amplitude (issue 5)."""
+    n, amplitude = 200, 1e-3
+    fm = from_fipy(fipy.Grid1D(nx=n, dx=1.0 / n))
+    x = fm.cell_centres[:, 0]
+    dp = amplitude * P0 * np.exp(-((x - 0.7) / 0.05) ** 2)
+    solver = UnstructuredFVSolver(fm, IDEAL_GAS, ideal_gas_params(GAMMA), RHO0 + dp / C0 ** 2,
+                                  dp / (RHO0 * C0), P0 + dp,
+                                  boundaries={"left": Boundary("wall"), "right": AMBIENT})
+    solver.run(0.6 / C0)   # the pulse centre is 0.3 past the boundary: 6 widths out
+    left_behind = np.abs(solver.fields()["pressure"] - P0).max()
+    print(f"reflected {left_behind / (amplitude * P0):.2e} of the amplitude")
+    assert left_behind <= 0.02 * amplitude * P0
 
 
 # ---- protocol, conservation, callback ----------------------------------------------------------
