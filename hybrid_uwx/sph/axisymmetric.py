@@ -28,10 +28,12 @@ rho_i and the force is the Cartesian variational sum_j m_j (p_i/rho_i^2 + p_j/rh
 grad W.  With S_i summed rather than set to 1, a uniform pressure gives exactly zero
 force on a lattice, next to the axis included:
 -(p/(rho r_i)) [sum_j (r_j + r_i) dW/dr A_j - S_i] = -(2 p/rho) sum_j dW/dr A_j = 0.
-The axial pair force is 2 pi A_i A_j (|r_j| rho_j p_i/rho_i + r_i rho_i p_j/rho_j) dW/dz
-(|r| for images, see below), antisymmetric in (i, j), so total axial momentum
-sum_i m_i u_z,i is conserved to round-off; the masses are constant, so the total mass is
-exact.  Further terms:
+The pair force between two rings, 2 pi A_i A_j (r_j rho_j p_i/rho_i + r_i rho_i p_j/rho_j)
+grad W, is antisymmetric in (i, j), so the axial momentum sum_i m_i u_z,i is conserved to
+round-off by every pair of real rings; the pairs with axis images (below) are not
+antisymmetric, so next to the axis the axial momentum is conserved to the truncation
+error only (measured in ``tests/test_axisymmetric.py``).  The masses are constant, so the
+total mass is exact.  Further terms:
 
 * artificial viscosity (Monaghan 1992) on the planar masses rho_j A_j, with the pair
   weight (r_i + |r_j|) / (2 r_i), which keeps the axial viscous forces antisymmetric; the
@@ -48,10 +50,12 @@ volumetric density, which the EOS (Mie-Gruneisen, JWL, Tait) needs.
 
 **Axis** (r = 0):
 * mirror particles at (-r_j, z_j) with u_r -> -u_r (the solver's mirror images of the
-  face r = 0, always on), so that kernel sums near the axis are complete; in the radial
-  sums an image carries its signed r_j (r rho is odd across the axis, and S_i stays the
-  derivative of r), in the axial ones |r_j| (so that image pairs keep the axial forces
-  antisymmetric);
+  face r = 0, always on), so that kernel sums near the axis are complete; in the sums an
+  image carries its signed r_j: r rho is odd across the axis, so its odd extension is
+  smooth and the kernel sums stay consistent there.  (With |r_j| instead, image pairs
+  would be antisymmetric and the axial momentum exact, but the kernel sum of the kinked
+  |r| rho over-weights the axial force on the first column: its shock peak was measured
+  17 % above its neighbours' at 2 mm spacing, against 0.1 % with the signed r_j);
 * u_r/r: the limit is taken through the floor 1/r_i -> 1/max(r_i, ``axis_floor`` h_i)
   (default 0.25, Spheral's floor); on a lattice the first column sits at dr/2 > 0.25 h
   for h/dr < 2, so the floor only acts on particles that drift onto the axis, where

@@ -137,16 +137,14 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
             psum = (pi + p[j]) * vol * inv_rhoi
             geometric = 1.0
             if axisym:
-                # variational ring forces (sph.axisymmetric): weights r_j rho_j/(r_i rho_i),
-                # signed r_j radially (r rho is odd across the axis), |r_j| axially (so
-                # that image pairs keep axial forces antisymmetric)
+                # variational ring forces (sph.axisymmetric): weight r_j rho_j/(r_i rho_i),
+                # with the image's signed r_j (r rho is odd across the axis)
                 rj = x[j, 0]
-                weight_r = rj * rho[j] * inv_ri * inv_rhoi
-                weight_z = abs(rj) * rho[j] * inv_ri * inv_rhoi
+                weight = rj * rho[j] * inv_ri * inv_rhoi
                 pj_term = p[j] / rho[j]
-                a0 -= (weight_r * pi * inv_rhoi + pj_term) * vol * gw0
-                a1 -= (weight_z * pi * inv_rhoi + pj_term) * vol * gw1
-                flow -= (weight_r * du0 * gw0 + weight_z * du1 * gw1) * vol
+                a0 -= (weight * pi * inv_rhoi + pj_term) * vol * gw0
+                a1 -= (weight * pi * inv_rhoi + pj_term) * vol * gw1
+                flow -= weight * (du0 * gw0 + du1 * gw1) * vol
                 hoop_sum += (rj - xi0) * gw0 * vol
                 geometric = 0.5 * (xi0 + abs(rj)) * inv_ri
             else:

@@ -1,0 +1,149 @@
+"""Axisymmetric (r, z) SPH against exact references: rest state, a spherical acoustic
+pulse (exact linear solution), conservation of mass and axial momentum."""
+import numpy as np
+import pytest
+
+from hybrid_uwx.cases.sph_common import lattice
+from hybrid_uwx.eos.core import TAIT, pressure, sound_speed, tait_params
+from hybrid_uwx.eos.materials import ambient_state, water_mie_gruneisen
+from hybrid_uwx.sph import axisymmetric
+from hybrid_uwx.sph.solver import Materials, SPHConfig, SPHSolver
+from hybrid_uwx.sph.state import WALL, ParticleState, make_state
+from hybrid_uwx.sph.walls import box_wall_ghosts
+
+
+def _run_to(solver, t_end):
+    while solver.time < t_end * (1.0 - 1e-12):
+        solver.advance(min(solver.stable_dt(), t_end - solver.time))
+
+
+def test_uniform_water_at_rest_stays_at_rest_next_to_the_axis():
+    """Mie-Gruneisen water at 1e5 Pa in a (r, z) box: axis images, symmetry plane z = 0,
+    ghost walls at r = R and z = Z; 1000 steps of the shock-case scheme (AV, delta-SPH,
+    variable h, shifting).  Acceptance: p within 0.1 % of ambient, |u| < 1e-6 c."""
+    kind, params = water_mie_gruneisen()
+    rho0, e0 = ambient_state(kind, params)
+    p0 = pressure(kind, params, rho0, e0)
+    c0 = sound_speed(kind, params, rho0, e0)
+    dx, size, layers = 1e-3, 0.02, 3
+    x = lattice([0.0, 0.0], [size, size], dx)
+    fluid = make_state(x, density=rho0, mass=axisymmetric.ring_mass(x, rho0, dx * dx),
+                       internal_energy=e0, smoothing_length=1.3 * dx)
+    gpos, mirror, flip = box_wall_ghosts([0.0, 0.0], [size, size], dx, layers, [(0, 1), (1, 1)])
+    ghosts = make_state(gpos, density=rho0, mass=axisymmetric.ring_mass(gpos, rho0, dx * dx),
+                        internal_energy=e0, smoothing_length=1.3 * dx, kind=WALL)
+    state = ParticleState.concatenate([fluid, ghosts])
+    mats = Materials(kinds=np.array([kind]), params=params[None, :],
+                     reference_sound_speed=np.array([c0]), names=["water"],
+                     ambient_density=np.array([rho0]), ambient_energy=np.array([e0]))
+    hi = size + layers * dx
+    cfg = SPHConfig(dim=2, domain_lo=np.zeros(3), domain_hi=np.array([hi, hi, 0.0]),
+                    h_over_dx=1.3, alpha=1.0, beta=2.0, delta=0.1, cfl=0.3, shifting=True,
+                    mirror_lo=(True, True, False), variable_h=True,
+                    coordinates="axisymmetric")
+    solver = SPHSolver(state, mats, cfg, np.concatenate([np.zeros((fluid.n, 2)), mirror]),
+                       np.concatenate([np.ones((fluid.n, 2)), flip]))
+    for _ in range(1000):
+        solver.advance(solver.stable_dt())
+    fl = solver.state.kind != WALL
+    p = solver.fields()["pressure"][fl]
+    first_column = solver.state.position[fl, 0] < dx
+    assert first_column.sum() == 20
+    assert np.abs(p / p0 - 1.0).max() < 1e-3
+    assert np.abs(solver.state.velocity[fl]).max() < 1e-6 * c0
+
+
+# spherical acoustic pulse: linear acoustics gives R p'(R, t) = [(R - ct) f(R - ct) +
+# (R + ct) f(R + ct)] / 2 for an initial p' = f(R) at rest (d'Alembert for R p')
+PULSE_C0 = 50.0
+PULSE_RHO0 = 1000.0
+PULSE_WIDTH = 0.08
+PULSE_AMPLITUDE = 1e-5 * PULSE_RHO0 * PULSE_C0 ** 2
+
+
+def _pulse(s):
+    return PULSE_AMPLITUDE * np.exp(-(s / PULSE_WIDTH) ** 2)
+
+
+def _exact_pulse(R, t):
+    a = R - PULSE_C0 * t
+    b = R + PULSE_C0 * t
+    return (a * _pulse(a) + b * _pulse(b)) / (2.0 * R)
+
+
+def _acoustic_pulse_errors(n, t_end=0.4 / PULSE_C0):
+    """Spherical pulse centred on the origin in the quarter meridian plane [0, 1]^2 (axis
+    images, symmetry plane z = 0); L2 error of p' over 0.15 < R < 0.6 (the reflection off
+    the free outer edge has not come back), overall and in 12-degree sectors along the
+    axis, at 45 degrees and along the r-axis, relative to the initial peak."""
+    dx = 1.0 / n
+    x = lattice([0.0, 0.0], [1.0, 1.0], dx)
+    R = np.hypot(x[:, 0], x[:, 1])
+    gamma = 7.0
+    params = tait_params(PULSE_RHO0, PULSE_C0, gamma)
+    b = PULSE_RHO0 * PULSE_C0 ** 2 / gamma
+    rho = PULSE_RHO0 * (1.0 + _pulse(R) / b) ** (1.0 / gamma)
+    state = make_state(x, density=rho, mass=axisymmetric.ring_mass(x, rho, dx * dx),
+                       smoothing_length=2.0 * dx)
+    mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
+                     reference_sound_speed=np.array([PULSE_C0]), names=["water"])
+    cfg = SPHConfig(dim=2, domain_lo=np.zeros(3), domain_hi=np.array([1.0, 1.0, 0.0]),
+                    h_over_dx=2.0, alpha=0.0, beta=0.0, delta=0.1, cfl=0.25, shifting=False,
+                    mirror_lo=(True, True, False), coordinates="axisymmetric")
+    solver = SPHSolver(state, mats, cfg)
+    _run_to(solver, t_end)
+    pos = solver.state.position
+    R = np.hypot(pos[:, 0], pos[:, 1])
+    angle = np.degrees(np.arctan2(pos[:, 0], pos[:, 1]))
+    error = solver.fields()["pressure"] - _exact_pulse(np.maximum(R, 1e-12), solver.time)
+    window = (R > 0.15) & (R < 0.6)
+    out = {"all": np.sqrt(np.mean(error[window] ** 2)) / PULSE_AMPLITUDE}
+    for name, centre in (("axis", 0.0), ("diagonal", 45.0), ("r-axis", 90.0)):
+        sector = window & (np.abs(angle - centre) < 6.0)
+        out[name] = np.sqrt(np.mean(error[sector] ** 2)) / PULSE_AMPLITUDE
+    return out
+
+
+def test_spherical_acoustic_pulse_converges_in_every_direction():
+    coarse = _acoustic_pulse_errors(80)
+    fine = _acoustic_pulse_errors(160)
+    orders = {k: np.log2(coarse[k] / fine[k]) for k in coarse}
+    print("L2 errors", coarse, fine, "orders", orders)
+    # second-order scheme: at least 1.5 overall; every sector converging, the axis included
+    assert orders["all"] > 1.5
+    assert min(orders.values()) > 1.0
+    assert fine["all"] < 0.01
+
+
+def test_axisymmetric_mass_is_exact_and_axial_momentum_is_conserved():
+    """A Tait-water pulse off the centre, on the axis, with a uniform axial drift, in the
+    full meridian half-plane (free surface, no walls or symmetry planes): no external
+    force, so sum m u_z must stay at its initial value.  Real ring pairs cancel to
+    round-off; pairs with axis images leave a truncation error, bounded here relative to
+    the momentum the pulse carries through the axis region."""
+    n = 40
+    dx = 1.0 / n
+    x = lattice([0.0, -1.0], [1.0, 1.0], dx)
+    gamma, c0, rho0 = 7.0, 50.0, 1000.0
+    params = tait_params(rho0, c0, gamma)
+    R = np.hypot(x[:, 0], x[:, 1] - 0.2)
+    rho = rho0 * (1.0 + 1e-3 * np.exp(-(R / 0.15) ** 2))
+    state = make_state(x, velocity=np.tile([0.0, 0.5], (x.shape[0], 1)), density=rho,
+                       mass=axisymmetric.ring_mass(x, rho, dx * dx), smoothing_length=1.3 * dx)
+    mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
+                     reference_sound_speed=np.array([c0]), names=["water"])
+    cfg = SPHConfig(dim=2, domain_lo=np.array([0.0, -1.0, 0.0]),
+                    domain_hi=np.array([1.0, 1.0, 0.0]), h_over_dx=1.3, alpha=0.1,
+                    delta=0.1, cfl=0.25, shifting=False, coordinates="axisymmetric")
+    solver = SPHSolver(state, mats, cfg)
+    before = solver.diagnostics()
+    _run_to(solver, 0.2 / c0)
+    after = solver.diagnostics()
+    m = solver.state.mass
+    assert after["mass"] == pytest.approx(before["mass"], rel=1e-14)
+    drift = abs(after["momentum"][1] - before["momentum"][1])
+    # the axial momentum the pulse carries: its velocity amplitude 1e-3 c0 on the rings
+    pulse_momentum = np.sum(m * 1e-3 * c0)
+    print("axial momentum drift", drift, "of", before["momentum"][1],
+          "pulse scale", pulse_momentum)
+    assert drift < 1e-3 * pulse_momentum
