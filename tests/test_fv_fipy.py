@@ -10,9 +10,10 @@ import shutil
 import numpy as np
 import pytest
 
-fipy = pytest.importorskip("fipy")
+import fipy
 
-from hybrid_uwx.eos import IDEAL_GAS, STIFFENED_GAS, ideal_gas_params, stiffened_gas_params  # noqa: E402
+from hybrid_uwx.eos import (IDEAL_GAS, STIFFENED_GAS, ideal_gas_params,  # noqa: E402
+                            stiffened_gas_params)
 from hybrid_uwx.fv import UnstructuredFVSolver, from_fipy  # noqa: E402
 from hybrid_uwx.fv.boundary import Boundary  # noqa: E402
 from hybrid_uwx.fv.shocktube import make_shocktube  # noqa: E402
@@ -383,3 +384,36 @@ def test_sod_on_an_unstructured_gmsh2d_mesh_converges():
     order = np.log(errors[0] / errors[1]) / np.log(sizes[0] / sizes[1])
     print(f"Sod on Gmsh2D: L1(rho) {errors}, observed order {order:.3f}")
     assert order >= 0.8
+
+
+GMSH_BOX = """
+h = 0.15;
+Point(1) = {0, 0, 0, h}; Point(2) = {1, 0, 0, h}; Point(3) = {1, 1, 0, h}; Point(4) = {0, 1, 0, h};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
+Curve Loop(1) = {1, 2, 3, 4};
+Plane Surface(1) = {1};
+out[] = Extrude {0, 0, 0.5} { Surface{1}; };
+Physical Surface("bottom") = {1};
+Physical Surface("far") = {out[0], out[2], out[3], out[4], out[5]};
+Physical Volume("fluid") = {out[1]};
+"""
+
+
+@pytest.mark.skipif(not shutil.which("gmsh"),
+                    reason="no gmsh executable on PATH (FiPy's Gmsh3D needs it; `pip install "
+                           "gmsh` provides one)")
+def test_gmsh3d_tetrahedra_measure_the_box_and_keep_rest_at_rest():
+    """Tetrahedra of a 1 x 1 x 0.5 box: volumes sum to 0.5, cells close, and water at rest with
+    a wall below and the ambient far field elsewhere stays at rest."""
+    fm = from_fipy(fipy.Gmsh3D(GMSH_BOX))
+    assert set(fm.group_names) == {"bottom", "far"}
+    np.testing.assert_allclose(fm.cell_volumes.sum(), 0.5, rtol=1e-12)
+    np.testing.assert_allclose(fm.face_sum, 0.0, atol=1e-14)
+    n, rho0, p0 = fm.n_cells, 1000.0, 1.0e5
+    solver = UnstructuredFVSolver(
+        fm, STIFFENED_GAS, stiffened_gas_params(), np.full(n, rho0), np.zeros(n),
+        np.full(n, p0), boundaries={"far": Boundary("nonreflecting", state=(rho0, (0, 0, 0), p0))})
+    for _ in range(10):
+        solver.advance(solver.stable_dt())
+    _, vel, p, _ = solver.primitive_fields()
+    assert np.abs(vel).max() <= 1e-13 * 1700.0 and np.abs(p - p0).max() <= 1e-13 * 6.0e8
