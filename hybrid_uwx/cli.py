@@ -1,4 +1,4 @@
-"""Command line: ``hybrid-uwx run | cases | info``.
+"""Command line: ``hybrid-uwx run | cases | info | validate``.
 
 Bad input (unknown case or parameter, malformed file, unwritable folder, ...) gives one
 line on stderr and exit code 2, never a traceback; so does a run that fails (NaN, ...).
@@ -33,12 +33,7 @@ def _cmd_run(args):
     # that bad input is answered quickly
     from .errors import UserError
     from .io.case import load_case
-    if args.threads is not None:
-        import numba
-        if not 1 <= args.threads <= numba.config.NUMBA_NUM_THREADS:
-            raise UserError(f"--threads {args.threads} is not allowed: must be an integer from 1 "
-                            f"to {numba.config.NUMBA_NUM_THREADS} (the threads available)")
-        numba.set_num_threads(args.threads)
+    _set_threads(args.threads)
     if args.resume:
         if args.case or args.set or args.out:
             raise UserError("--resume takes the run folder only (no case, --set or --out); "
@@ -50,6 +45,52 @@ def _cmd_run(args):
     out = Path(args.out) if args.out else _default_out(Path(case.name).name)
     from . import driver
     driver.run(case, out=out, quiet=args.quiet)
+    return 0
+
+
+def _set_threads(threads):
+    from .errors import UserError
+    if threads is not None:
+        import numba
+        if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
+            raise UserError(f"--threads {threads} is not allowed: must be an integer from 1 "
+                            f"to {numba.config.NUMBA_NUM_THREADS} (the threads available)")
+        numba.set_num_threads(threads)
+
+
+def _writable_file(path, option):
+    from .errors import UserError
+    folder = Path(path).resolve().parent
+    if not folder.is_dir() or not os.access(folder, os.W_OK) or Path(path).is_dir():
+        raise UserError(f"{option} {path}: cannot write a file there (folder missing, "
+                        "read-only, or the path is a folder)")
+
+
+def _cmd_validate(args):
+    from .errors import UserError
+    _set_threads(args.threads)
+    if args.json:
+        _writable_file(args.json, "--json")
+    if args.plots and Path(args.plots).exists() and not Path(args.plots).is_dir():
+        raise UserError(f"--plots {args.plots}: is a file, expected a folder")
+    mode = "full" if args.full else "quick"
+    out = Path(args.out) if args.out else Path("runs") / f"validate-{mode}"
+    from . import validate
+    log = (lambda *a: None) if args.quiet else (lambda text: print(text, flush=True))
+    report = validate.validate(mode, out=out, quiet=True, log=log)
+    print(validate.format_table(report))
+    if args.json:
+        import json
+        Path(args.json).write_text(json.dumps(validate.to_json(report), indent=2))
+    if args.plots:
+        for path in validate.write_plots(report, args.plots):
+            print(f"plot: {path}")
+    failed = [c["name"] for c in report["checks"] if not c["pass"]]
+    if failed:
+        print(f"hybrid-uwx validate: FAILED {len(failed)} of {len(report['checks'])} checks: "
+              + "; ".join(failed))
+        return 1
+    print(f"hybrid-uwx validate: all {len(report['checks'])} checks passed")
     return 0
 
 
@@ -95,6 +136,19 @@ def build_parser():
     cases.set_defaults(func=_cmd_cases)
     info = sub.add_parser("info", help="versions, threads and threading layer")
     info.set_defaults(func=_cmd_info)
+    val = sub.add_parser("validate", help="axisymmetric vs 3D SPH shock vs the 1D reference "
+                         "and Zamyshlyaev, in one table (exit 1 if a check fails)")
+    speed = val.add_mutually_exclusive_group()
+    speed.add_argument("--quick", action="store_true",
+                       help="coarse 3D (the default; minutes on a workstation)")
+    speed.add_argument("--full", action="store_true",
+                       help="finest spacings (hours; resumes from checkpoints)")
+    val.add_argument("--json", metavar="FILE", help="write the numbers as JSON")
+    val.add_argument("--plots", metavar="DIR", help="write pressure-history PNGs")
+    val.add_argument("--out", help="folder of the runs (default runs/validate-<mode>)")
+    val.add_argument("--quiet", action="store_true", help="no progress lines")
+    val.add_argument("--threads", type=int, help="numba threads (default: all)")
+    val.set_defaults(func=_cmd_validate)
     return parser
 
 

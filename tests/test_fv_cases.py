@@ -21,3 +21,17 @@ def test_shocktube_case_through_the_driver_matches_the_exact_solution(tmp_path):
         print(preset, "L1 density error", error)
         assert error < 5.0 * jump / 200
         assert summary["conservation"]["mass_rel_error"] < 1e-12
+
+
+def test_shocktube_case_on_a_fipy_grid_matches_the_structured_run(tmp_path):
+    """``--set mesh=fipy``: the face-loop solver on FiPy's Grid1D, through the driver; its
+    L1 density error against the exact solution is that of the structured MUSCL run
+    (same cells) within 25 %."""
+    errors = {}
+    for mesh in ("structured", "fipy"):
+        case = hybrid_uwx.load_case("shocktube-fv", {"preset": "sod", "n_cells": 200,
+                                                     "mesh": mesh, "checkpoint_every_s": 0.0})
+        hybrid_uwx.run(case, out=tmp_path / mesh, quiet=True)
+        errors[mesh] = density_error(case, tmp_path / mesh)
+    print("L1 density errors", errors)
+    assert 0.8 < errors["fipy"] / errors["structured"] < 1.25

@@ -22,7 +22,7 @@ def check(case):
 def build(case):
     n = case["n_cells"] or int(round(1.0 / case["dx"]))
     tube = make_shocktube(case["preset"], n, limiter=case["limiter"], flux=case["flux"],
-                          cfl=case["cfl"])
+                          cfl=case["cfl"], mesh_source=case["mesh"])
     return tube.solver, {f"x{x:g}": (x, 0.0, 0.0) for x in (0.25, 0.5, 0.75)}
 
 

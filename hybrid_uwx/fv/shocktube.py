@@ -42,9 +42,12 @@ class ShockTube:
 
 
 def make_shocktube(preset, n_cells, limiter="mc", flux="hllc", cfl=0.5, length=1.0,
-                   characteristic=True):
+                   characteristic=True, mesh_source="structured"):
     """Shock tube ``preset`` ("sod" or "water") on n_cells uniform cells of [0, length].
 
+    ``mesh_source`` "structured" runs ``FVSolver`` on our line mesh; "fipy" runs the
+    face-loop ``UnstructuredFVSolver`` on a FiPy ``Grid1D`` (the same cells; ``limiter``
+    then names an unstructured limiter, "mc"/"vanleer" mapping to Barth-Jespersen).
     Boundaries are zero-gradient outflow (the waves do not reach them by t_end)."""
     cfg = PRESETS[preset]
     gamma, p_inf = cfg["gamma"], cfg["p_inf"]
@@ -59,9 +62,21 @@ def make_shocktube(preset, n_cells, limiter="mc", flux="hllc", cfl=0.5, length=1
     rho = np.where(is_left, left.density, right.density)
     u = np.where(is_left, left.velocity, right.velocity)
     p = np.where(is_left, left.pressure, right.pressure)
-    bcs = {(0, 0): Boundary("outflow"), (0, 1): Boundary("outflow")}
-    solver = FVSolver(mesh, cfg["kind"], params, rho, u[:, None], p, boundaries=bcs,
-                      cfl=cfl, limiter=limiter, flux=flux, characteristic=characteristic)
+    if mesh_source == "fipy":
+        import fipy
+
+        from .unstructured import UnstructuredFVSolver
+        grid = fipy.Grid1D(nx=n_cells, dx=length / n_cells)
+        face_limiter = {"mc": "barth_jespersen", "vanleer": "barth_jespersen",
+                        "minmod": "barth_jespersen"}.get(limiter, limiter)
+        solver = UnstructuredFVSolver(grid, cfg["kind"], params, rho, u[:, None], p,
+                                      boundaries={"left": Boundary("outflow"),
+                                                  "right": Boundary("outflow")},
+                                      cfl=cfl, limiter=face_limiter, flux=flux)
+    else:
+        bcs = {(0, 0): Boundary("outflow"), (0, 1): Boundary("outflow")}
+        solver = FVSolver(mesh, cfg["kind"], params, rho, u[:, None], p, boundaries=bcs,
+                          cfl=cfl, limiter=limiter, flux=flux, characteristic=characteristic)
     t_end = cfg["t_end"] * length
 
     def exact(xq, t=t_end):

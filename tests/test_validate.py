@@ -1,0 +1,46 @@
+"""``hybrid-uwx validate`` on a tiny mode: the report's shape, its exit code, and the
+independent references it carries (1D reference against Zamyshlyaev)."""
+import json
+
+import numpy as np
+import pytest
+
+from hybrid_uwx import cli, validate
+from hybrid_uwx.io.gauges import read_gauges
+from hybrid_uwx.io.shock_metrics import shock_metrics
+
+
+def test_validate_reports_every_gauge_and_exits_by_its_checks(tmp_path, monkeypatch, capsys):
+    # coarsest spacings the cases accept (dx = r0 / 2), to the 9 r0 arrival
+    tiny = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, t_end=8.5e-5, reference_dx=4e-4)
+    monkeypatch.setitem(validate.MODES, "quick", tiny)
+    report_file = tmp_path / "report.json"
+    code = cli.main(["validate", "--quick", "--out", str(tmp_path / "runs"), "--json",
+                     str(report_file), "--plots", str(tmp_path / "plots"), "--quiet"])
+    text = capsys.readouterr().out
+    report = json.loads(report_file.read_text())
+    assert code == (0 if report["pass"] else 1)
+    assert ("all" in text.splitlines()[-1]) == report["pass"]
+    assert [g["r_over_r0"] for g in report["gauges"]] == [7.0, 9.0]
+    for g in report["gauges"]:
+        for source in ("axisym", "sph3d", "reference_1d", "zamyshlyaev"):
+            assert np.isfinite(g[source]["peak_pa"]) and g[source]["peak_pa"] > 0
+        # the 1D reference against the empirical law (independent of the SPH code)
+        assert abs(g["reference_1d"]["peak_pa"] / g["zamyshlyaev"]["peak_pa"] - 1) < 0.10
+    for name in ("axisym", "sph3d", "reference_1d"):
+        assert report["cost"][name]["wall_s"] > 0
+    assert report["cost"]["sph3d"]["n_particles"] > report["cost"]["axisym_matching"]["n_particles"]
+    assert all(c["pass"] == (abs(c["value"]) <= c["tolerance"]) for c in report["checks"]
+               if not c["name"].startswith("cost") and "spread" not in c["name"])
+    # the axisymmetric entry is the mean over its gauge directions, as recorded on disk
+    times, table = read_gauges(tmp_path / "runs" / "axisym" / "gauges.csv")
+    peaks = [shock_metrics(times, table[f"{d}_7r0_pressure_pa"])["peak_pa"] for d in "zrd"]
+    assert report["gauges"][0]["axisym"]["peak_pa"] == pytest.approx(np.mean(peaks), rel=1e-9)
+    assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == ["validate_7r0.png",
+                                                                     "validate_9r0.png"]
+
+
+def test_validate_rejects_an_unwritable_json_path(tmp_path, capsys):
+    code = cli.main(["validate", "--json", str(tmp_path / "missing" / "r.json")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "--json" in err[0]
