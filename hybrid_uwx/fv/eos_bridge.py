@@ -63,3 +63,40 @@ def sound_speed_array(kind, params, rho, e):
     for i in range(rho.shape[0]):
         out[i] = sound_speed(kind, params, rho[i], e[i])
     return out
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def pressure_sound_speed(kind, params, rho, rhoe):
+    """(p [Pa], c [m/s]) from density and internal energy per volume rho e [J/m^3].
+
+    Ideal and stiffened gas in closed form, written with the same operations as
+    ``hybrid_uwx.eos.core`` so the values are the same bits (the well-balanced rest state
+    relies on face and cell pressures agreeing exactly); other kinds through the dispatch."""
+    e = rhoe / rho
+    if kind == _eos.IDEAL_GAS:
+        gamma = params[0]
+        p = max((gamma - 1.0) * rho * e, params[_eos.P_MIN_SLOT])
+        return p, np.sqrt(max(gamma * (gamma - 1.0) * e, 0.0))
+    if kind == _eos.STIFFENED_GAS:
+        gamma = params[0]
+        p_law = (gamma - 1.0) * rho * e - gamma * params[1]
+        c2 = gamma * (p_law + params[1]) / rho
+        return max(p_law, params[_eos.P_MIN_SLOT]), np.sqrt(max(c2, 0.0))
+    # one call, not two: separate pressure/sound_speed calls here cost the closed-form
+    # branches above ~25 ns per call (measured), the combined call does not
+    return _eos.pressure_and_sound_speed(kind, params, rho, e)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def pressure_derivatives(kind, params, rho, rhoe, p):
+    """kappa = dp/d(rho e) at fixed rho and chi = dp/drho at fixed rho e.
+
+    Exact for ideal and stiffened gas (kappa = gamma - 1, chi = 0); other kinds by one-sided
+    differences of the dispatch (exact for laws affine in rho e up to round-off)."""
+    if kind == _eos.IDEAL_GAS or kind == _eos.STIFFENED_GAS:
+        return params[0] - 1.0, 0.0
+    h = 1e-7 * max(abs(rhoe), 1e-3 * abs(p), 1e-300)
+    kappa = (pressure(kind, params, rho, (rhoe + h) / rho) - p) / h
+    dr = 1e-7 * rho
+    chi = (pressure(kind, params, rho + dr, rhoe / (rho + dr)) - p) / dr
+    return kappa, chi

@@ -2,13 +2,23 @@
 
 Euler equations in conservative variables (rho, rho u, E) on any ``StructuredMesh``: MUSCL
 reconstruction of (rho, u, rho e) with a TVD limiter, HLLC (or Rusanov) fluxes through the
-EOS dispatch of ``hybrid_uwx.eos`` (any ``kind``), SSP-RK2 in time, well-balanced geometric
-sources, ghost-cell boundaries (``boundary.py``).  One material per solver.
+EOS dispatch of ``hybrid_uwx.eos`` (any ``kind``), well-balanced geometric sources, ghost-cell
+boundaries (``boundary.py``).  One material per solver.  Two second-order time schemes, both
+through the fused line sweeps of ``fast_sweep.py``:
+
+* ``"rk2"`` (default): unsplit SSP-RK2 (Heun) on the semi-discrete system, CFL on the sum over
+  directions of (|u_d| + c)/dx_d;
+* ``"hancock"``: dimensionally split MUSCL-Hancock, one predictor-corrector sweep per direction
+  with the sweep order reversed every step (x y z, z y x, ...: Strang splitting over a pair of
+  steps), CFL on the largest single-direction (|u_d| + c)/dx_d.  In 1D it is plain
+  MUSCL-Hancock.  About half the work per step of "rk2" and a step up to twice as long in 2D.
+
+``kernels.py`` holds the unfused reference loops (``_residual``), kept for checks.
 """
 import numpy as np
 from scipy.interpolate import RegularGridInterpolator
 
-from . import kernels
+from . import fast_sweep, kernels
 from .boundary import Boundary, CALLBACK, KINDS, fill_callback, fill_side, state_vector
 from .eos_bridge import pressure_array, specific_energy_array
 from .flux import FLUXES
@@ -29,17 +39,28 @@ class FVSolver:
     limiter : "mc" (default), "vanleer", "minmod" or "first_order"
     characteristic : limit characteristic amplitudes (default) rather than primitives
     flux : "hllc" (default) or "rusanov"
+    time_scheme : "rk2" (default) or "hancock" (module docstring)
     """
 
     def __init__(self, mesh: StructuredMesh, kind, params, density, velocity, pressure,
                  boundaries=None, cfl=0.5, limiter="mc", flux="hllc", time=0.0,
-                 characteristic=True):
+                 characteristic=True, time_scheme="rk2"):
         self.mesh = mesh
         self.kind = int(kind)
         self.params = np.ascontiguousarray(params, dtype=np.float64)
         self.cfl = float(cfl)
         self.limiter = kernels.LIMITERS[limiter]
         self.flux_kind = FLUXES[flux]
+        if time_scheme not in ("rk2", "hancock"):
+            raise ValueError('time_scheme must be "rk2" or "hancock"')
+        self.time_scheme = time_scheme
+        self.characteristic = bool(characteristic)
+        self._split = time_scheme == "hancock"
+        self._alpha = {"planar": 0.0, "cylindrical": 1.0, "axisymmetric": 1.0,
+                       "spherical": 2.0}[mesh.geometry]
+        self._steps = 0
+        self._w_fresh = False  # W holds the primitives of the current U (set by stable_dt)
+        self._inv_width = self._rate_factors()
         self.time = float(time)
         self.n_items = mesh.n_cells
         self.ndim = mesh.ndim
@@ -57,14 +78,12 @@ class FVSolver:
             self._bc_vectors[key] = vec
         shape = (self.nvar,) + mesh.full_shape
         self.U = np.zeros(shape)
-        self._U0 = np.zeros(shape)
-        self._U1 = np.zeros(shape)
         self._W = np.zeros(shape)
-        self._F = np.zeros(shape)
-        self._R = np.zeros(shape)
-        self._P = np.zeros(mesh.full_shape)
-        # characteristic limiting needs (c, kappa, chi) per cell; an empty array turns it off
-        self._A = np.zeros((3,) + mesh.full_shape if characteristic else (0, 1, 1, 1))
+        # RK2 stage value and residual (the split scheme updates U in place and needs neither)
+        self._U1 = np.zeros(shape if not self._split else (self.nvar, 1, 1, 1))
+        self._R = np.zeros(shape if not self._split and self.ndim > 1
+                           else (self.nvar, 1, 1, 1))
+        self._reference = None  # arrays of the unfused loops, made on first use
         self._ghost_cache = {}
         self._W_time = None
         self.set_primitive(density, velocity, pressure)
@@ -87,10 +106,25 @@ class FVSolver:
             kin += u * u
         inner[nd + 1] = (rho * e + 0.5 * rho * kin).reshape(shape)
         self._W_time = None
+        self._w_fresh = False
+
+    def _reference_arrays(self):
+        """U0, F, P, A of the unfused loops; A = (c, kappa, chi) per cell for characteristic
+        limiting, an empty array turns it off."""
+        if self._reference is None:
+            shape = self.U.shape
+            full = self.mesh.full_shape
+            self._reference = (np.zeros(shape), np.zeros(shape), np.zeros(shape),
+                               np.zeros(full),
+                               np.zeros((3,) + full if self.characteristic else (0, 1, 1, 1)))
+            if self._U1.shape != shape:
+                self._U1 = np.zeros(shape)
+        self._U0, self._F, self._R, self._P, self._A = self._reference
 
     def _prepare(self, U, t):
         """Primitive W, P on interior cells, then every ghost layer, for stage time t."""
         m = self.mesh
+        self._reference_arrays()
         kernels.primitives(U, self._W, self._P, self.ndim, m.lo, m.hi, self.kind, self.params)
         for (axis, side), bc in self.boundaries.items():
             code = KINDS[bc.kind]
@@ -114,25 +148,104 @@ class FVSolver:
                                    m.vol, m.area, d == 0)
         return self._R
 
+    # ---- fused sweeps ---------------------------------------------------------------------
+    def _rate_factors(self):
+        """1/dx per axis for the CFL rate.  For the split scheme the radial axis also carries
+        max(A-, A+) dx / V (3 in the centre cell of a sphere, 2 on the axis of a cylinder):
+        there the geometric source makes the explicit predictor-corrector unstable at the
+        planar CFL number (measured: CFL 0.8 blows up in the centre cell, 0.4 does not)."""
+        m = self.mesh
+        inv = 1.0 / m.width
+        if self._split and self._alpha != 0.0:
+            n = m.full_shape[0]
+            a = m.area[0]
+            factor = np.maximum(a[:n], a[1:n + 1]) * m.width[0, :n] / m.vol[0, :n]
+            inv[0, :n] *= np.maximum(factor, 1.0)
+        return np.ascontiguousarray(inv)
+
+    def _primitives(self, U, want_rate=False):
+        m = self.mesh
+        return fast_sweep.primitives_rate(U, self._W, self.ndim, m.lo, m.hi, self.kind,
+                                          self.params, self._inv_width, self._split,
+                                          want_rate)
+
+    def _fill_ghosts(self, t, axes):
+        m = self.mesh
+        for axis in axes:
+            for side in (0, 1):
+                bc = self.boundaries[(axis, side)]
+                code = KINDS[bc.kind]
+                if code == CALLBACK:
+                    fill_callback(self._W, m, axis, side, bc.callback, t, self.kind,
+                                  self.params, self._ghost_cache)
+                else:
+                    fill_side(self._W, axis, side, code, self._bc_vectors[(axis, side)],
+                              bc.oblique, self.ndim, m.lo, m.hi, self.kind, self.params)
+
+    def _sweep(self, d, U, U0, out, a, b, dt, first, last, hancock):
+        m = self.mesh
+        fast_sweep.sweep(self._W, U, U0, self._R, out, a, b, dt, d, self.ndim, m.lo, m.hi,
+                         self.limiter, self.flux_kind, self.characteristic, self.kind,
+                         self.params, m.vol, m.area, m.width, m.centres[0], self._alpha,
+                         hancock, first, last)
+
+    def _advance_rk2(self, dt):
+        """SSP-RK2 (Heun) in Shu-Osher form: U1 = U + dt L(U); U = U/2 + (U1 + dt L(U1))/2."""
+        axes = range(self.ndim)
+        last = self.ndim - 1
+        if not self._w_fresh:
+            self._primitives(self.U)
+        self._fill_ghosts(self.time, axes)
+        for d in axes:
+            self._sweep(d, self.U, self.U, self._U1, 0.0, 1.0, dt, d == 0, d == last, False)
+        self._primitives(self._U1)
+        self._fill_ghosts(self.time + dt, axes)
+        for d in axes:
+            self._sweep(d, self._U1, self.U, self.U, 0.5, 0.5, dt, d == 0, d == last, False)
+
+    def _advance_hancock(self, dt):
+        """Split MUSCL-Hancock: one predictor-corrector sweep per direction, the order
+        reversed every other step; ghosts at the step's start time (the predictor advances
+        them with the cells)."""
+        order = list(range(self.ndim))
+        if self._steps % 2 == 1:
+            order.reverse()
+        for n, d in enumerate(order):
+            if n > 0 or not self._w_fresh:
+                self._primitives(self.U)
+            self._fill_ghosts(self.time, (d,))
+            self._sweep(d, self.U, self.U, self.U, 0.0, 1.0, dt, True, True, True)
+
     # ---- protocol -----------------------------------------------------------------------
     def stable_dt(self):
-        """CFL step: cfl / max_cells sum_d (|u_d| + c)/dx_d."""
-        m = self.mesh
-        kernels.primitives(self.U, self._W, self._P, self.ndim, m.lo, m.hi, self.kind,
-                           self.params)
-        rate = kernels.max_rate(self._W, self.ndim, m.lo, m.hi, m.width, self.kind,
-                                self.params)
+        """CFL step: cfl / max_cells sum_d (|u_d| + c)/dx_d ("rk2") or
+        cfl / max_cells max_d (|u_d| + c)/dx_d ("hancock")."""
+        rate = self._primitives(self.U, want_rate=True)
+        self._w_fresh = True
         return self.cfl / rate
 
     def advance(self, dt):
-        """One SSP-RK2 (Heun) step: U1 = U + dt L(U); U = (U + U1 + dt L(U1)) / 2."""
+        """One step of the time scheme (module docstring)."""
+        if self._split:
+            self._advance_hancock(dt)
+        else:
+            self._advance_rk2(dt)
+        self._w_fresh = False
+        self._steps += 1
+        self.time += dt
+
+    def advance_reference(self, dt):
+        """One SSP-RK2 step through the unfused loops of ``kernels.py`` (checks only)."""
         m = self.mesh
         lo, hi = m.lo, m.hi
+        self._w_fresh = False
+        self._reference_arrays()
         self._U0[...] = self.U
         R = self._residual(self.U, self.time)
         kernels.stage_update(self._U1, self._U0, self.U, R, 0.0, 1.0, dt, self.nvar, lo, hi)
         R = self._residual(self._U1, self.time + dt)
         kernels.stage_update(self.U, self._U0, self._U1, R, 0.5, 0.5, dt, self.nvar, lo, hi)
+        self._steps += 1
         self.time += dt
 
     def primitive_fields(self):
@@ -204,11 +317,13 @@ class FVSolver:
                 "energy": float(np.dot(inner[self.ndim + 1].ravel(), vol))}
 
     def get_state(self):
-        return {"time": self.time, "U": self.U.copy()}
+        return {"time": self.time, "U": self.U.copy(), "steps": self._steps}
 
     def set_state(self, state):
         self.time = float(state["time"])
         self.U[...] = state["U"]
+        self._steps = int(state.get("steps", 0))  # the split scheme's sweep order
+        self._w_fresh = False
 
     def run(self, t_end, max_steps=10 ** 7, callback=None):
         """Advance to t_end with CFL steps (convenience for tests and cases; the driver does
