@@ -3,7 +3,8 @@
 Measured (validation/fv_far_field/RESULTS.md: the remapped 1D TNT reference at 5 r0, cell-mean
 initial state, the 1D run at the multi-D time step), peak / arrival difference to 1D at 7 r0:
 axisym axis +0.5/-0.5 % (4 mm), +0.3/-0.2 % (2 mm), +0.2/-0.1 % (1 mm); axisym diagonal
-+7.2/+0.8 %, +3.8/+0.3 %, +2.1/+0.1 %; octant3d at 4 mm axis +0.5/-0.5 %, diagonal +10/+1.1 %.
++7.2/+0.8 %, +3.8/+0.3 %, +2.1/+0.1 %, +1.0/+0.0 % (0.5 mm); octant3d axis +0.6/-0.5 %
+(4 mm), +0.3/-0.2 % (2 mm), diagonal +9.9/+1.1 %, +5.5/+0.3 %.
 The diagonal excess is the direction dependence of the dimension-by-dimension scheme's
 dissipation (an oblique front is captured over fewer normal lengths); it falls at first order
 in dx.

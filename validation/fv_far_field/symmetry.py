@@ -68,8 +68,8 @@ def compare(geometry, dx, profile, t_start, domain, log):
             rows.append((dx, domain["outer_r0"], geometry, gauge, direction, p1, t1, p, t,
                          100 * (p / p1 - 1), 100 * (t / t1 - 1),
                          100 * (p / p0 - 1), 100 * (t / t0 - 1)))
-            log(f"dx {dx * 1e3:g} mm {domain['outer_r0']:g} r0 {geometry} {gauge} {direction}: 1D {p1 / 1e6:.1f} MPa "
-                f"{t1 * 1e6:.2f} us, run {p / 1e6:.1f} MPa {t * 1e6:.2f} us: "
+            log(f"dx {dx * 1e3:g} mm {domain['outer_r0']:g} r0 {geometry} {gauge} {direction}: "
+                f"1D {p1 / 1e6:.1f} MPa {t1 * 1e6:.2f} us, run {p / 1e6:.1f} MPa {t * 1e6:.2f} us: "
                 f"{rows[-1][9]:+.2f} % / {rows[-1][10]:+.2f} %", flush=True)
     info = {"geometry": geometry, "dx": dx, "cells": multi[4], "wall": multi[3],
             "wall_1d": same_dt[3] + default[3], "domain": domain}
@@ -118,6 +118,7 @@ def main():
     ap.add_argument("--out", default=str(HERE))
     args = ap.parse_args()
     out = Path(args.out)
+    threads = os.environ.get("NUMBA_NUM_THREADS", "all")
     load_before = os.getloadavg()
     started = time.perf_counter()
     wall = time.perf_counter()
@@ -145,7 +146,7 @@ def main():
         "# UNDEX far field, symmetry: axisymmetric and 3D octant vs 1D spherical",
         "",
         f"Run {datetime.datetime.now():%Y-%m-%d %H:%M} on {platform.node()} "
-        f"({os.cpu_count()} cores, NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', 'all')}), "
+        f"({os.cpu_count()} cores, NUMBA_NUM_THREADS={threads}), "
         f"commit {_commit()}; load average {load_before[0]:.1f} at the start, "
         f"{load_after[0]:.1f} at the end (the machine is shared: wall times are not "
         f"benchmarks); total {time.perf_counter() - started:.0f} s.",
