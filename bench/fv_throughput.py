@@ -1,9 +1,11 @@
-"""FV throughput: cell updates per second (one full SSP-RK2 step of one cell = one update).
+"""FV throughput: cell updates per second (one full time step of one cell = one update).
 
 2D: ideal-gas four-quadrant Riemann problem (Lax & Liu 1998 configuration 3 states) on
-1000 x 1000 cells; 3D: the same states split in octants on 150^3 cells.  MUSCL-MC with
-characteristic limiting + HLLC, second order.  Runs with 1 thread and all threads
-(numba.set_num_threads).  Usage: python bench/fv_throughput.py [--steps N] [--small]
+1000 x 1000 cells; 3D: the same states split in octants on 150^3 cells.  MUSCL-MC +
+HLLC, second order, both time schemes (unsplit SSP-RK2 and split MUSCL-Hancock), with
+characteristic and componentwise (primitive) limiting.  Runs with 1 thread and all threads
+(numba.set_num_threads), timing each step including its ``stable_dt``.
+Usage: python bench/fv_throughput.py [--steps N] [--small] [--schemes rk2,hancock]
 """
 import argparse
 import os
@@ -16,7 +18,7 @@ from hybrid_uwx.eos import IDEAL_GAS, ideal_gas_params
 from hybrid_uwx.fv import Boundary, FVSolver, box_mesh
 
 
-def quadrant_solver(n, ndim, characteristic=True):
+def quadrant_solver(n, ndim, characteristic=True, time_scheme="rk2"):
     mesh = box_mesh([(0.0, 1.0)] * ndim, [n] * ndim)
     pos = mesh.cell_positions()
     hi_x = pos[:, 0] > 0.5
@@ -28,7 +30,7 @@ def quadrant_solver(n, ndim, characteristic=True):
     vel[:, 1] = np.where(hi_x & ~hi_y, 1.206, np.where(~hi_x & ~hi_y, 1.206, 0.0))
     bcs = {(a, s): Boundary("outflow") for a in range(ndim) for s in (0, 1)}
     return FVSolver(mesh, IDEAL_GAS, ideal_gas_params(1.4), rho, vel, p, boundaries=bcs,
-                    characteristic=characteristic)
+                    characteristic=characteristic, time_scheme=time_scheme)
 
 
 def measure(solver, steps):
@@ -44,6 +46,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=5)
     ap.add_argument("--small", action="store_true", help="400^2 and 64^3 (quick check)")
+    ap.add_argument("--schemes", default="rk2,hancock")
+    ap.add_argument("--limiting", default="characteristic,primitive")
     args = ap.parse_args()
     sizes = [(400, 2), (64, 3)] if args.small else [(1000, 2), (150, 3)]
     all_threads = numba.config.NUMBA_NUM_THREADS
@@ -51,14 +55,15 @@ def main():
           f"threading layer {numba.threading_layer() if False else 'auto'}, "
           f"load average {os.getloadavg()[0]:.2f}")
     for n, ndim in sizes:
-        for characteristic in (True, False):
-            solver = quadrant_solver(n, ndim, characteristic)
-            for threads in sorted({1, all_threads}):
-                numba.set_num_threads(threads)
-                rate = measure(solver, args.steps)
-                lim = "characteristic" if characteristic else "primitive"
-                print(f"{ndim}D {n}^{ndim} ({lim} limiting) threads {threads}: "
-                      f"{rate:.3e} cell updates/s")
+        for scheme in args.schemes.split(","):
+            for lim in args.limiting.split(","):
+                solver = quadrant_solver(n, ndim, lim == "characteristic", scheme)
+                for threads in sorted({1, all_threads}):
+                    numba.set_num_threads(threads)
+                    rate = measure(solver, args.steps)
+                    print(f"{ndim}D {n}^{ndim} {scheme} ({lim} limiting) threads {threads}: "
+                          f"{rate:.3e} cell updates/s, load {os.getloadavg()[0]:.2f}",
+                          flush=True)
     numba.set_num_threads(all_threads)
 
 
