@@ -234,7 +234,8 @@ class UndexFarField:
 
 def make_undex_far_field(geometry, start_radius, dx, initial_profile=None, outer_radius=None,
                          material=None, p_ambient=AMBIENT_PRESSURE, t_start=0.0, cfl=0.5,
-                         limiter="mc", charge_radius=CHARGE_RADIUS, subdivisions=16):
+                         limiter="mc", charge_radius=CHARGE_RADIUS, subdivisions=16,
+                         time_scheme="rk2"):
     """FV far field in ``geometry`` ("spherical1d", "axisym", "octant3d") with spacing dx [m].
 
     initial_profile : callable r -> (rho, u_r, p); default ``profile_from_spherical1d`` (the
@@ -243,6 +244,7 @@ def make_undex_far_field(geometry, start_radius, dx, initial_profile=None, outer
     material : (kind, params) of the water; default Mie-Gruneisen.
     subdivisions : sub-cells per axis of the cell means of the initial state in the cells a
         front crosses (``cell_average_state``); 0 samples the profile at the cell centres.
+    time_scheme : "rk2" (unsplit) or "hancock" (split), as in ``FVSolver``.
     """
     kind, params = material or water_mie_gruneisen()
     if initial_profile is None:
@@ -279,7 +281,7 @@ def make_undex_far_field(geometry, start_radius, dx, initial_profile=None, outer
         unit = np.divide(pos, r[:, None], out=np.zeros_like(pos), where=r[:, None] > 0)
         vel = unit[:, :mesh.ndim] * np.asarray(u_r)[:, None]
     solver = FVSolver(mesh, kind, params, rho, vel, p, boundaries=bcs, cfl=cfl,
-                      limiter=limiter, time=t_start)
+                      limiter=limiter, time=t_start, time_scheme=time_scheme)
     names, points, radii = [], [], []
     for ratio, rg in zip(GAUGE_RATIOS, gauge_r):
         for dname, d in dirs.items():
