@@ -29,7 +29,7 @@ def _metrics(remapped, geometry, dx, time_step_of=None):
     """Gauge metrics of one run; ``time_step_of`` a geometry whose unsplit CFL step
     (cfl / ndim) the run takes, so that a 1D run compares at the multi-D time step."""
     profile, t_start = remapped
-    cfl = 0.5 / NDIM[time_step_of or geometry]
+    cfl = 0.5 / NDIM[time_step_of] if time_step_of else 0.5
     ff = make_undex_far_field(geometry, None, dx, initial_profile=profile, t_start=t_start,
                               cfl=cfl)
     ff.run(t_start + DURATION)
