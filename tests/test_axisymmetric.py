@@ -147,3 +147,61 @@ def test_axisymmetric_mass_is_exact_and_axial_momentum_is_conserved():
     print("axial momentum drift", drift, "of", before["momentum"][1],
           "pulse scale", pulse_momentum)
     assert drift < 1e-3 * pulse_momentum
+
+
+RETURN_BINS = np.arange(0.3, 0.6001, 0.05)
+
+
+def _pulse_profile_at_return(edge, sponge_width, sponge_strength=10.0):
+    """Binned mean p'(R) over 0.3 < R < 0.6 at c t = 1, when the pulse (centred on R = 1)
+    is inside the layer and what the layer's inner part (R ~ 0.7) sent back at c t ~ 0.7
+    is at R ~ 0.4; the water is the quarter disc R < ``edge``."""
+    n = 50
+    dx = 1.0 / n
+    x = lattice([0.0, 0.0], [edge, edge], dx)
+    x = x[np.hypot(x[:, 0], x[:, 1]) < edge]
+    R = np.hypot(x[:, 0], x[:, 1])
+    gamma = 7.0
+    params = tait_params(PULSE_RHO0, PULSE_C0, gamma)
+    b = PULSE_RHO0 * PULSE_C0 ** 2 / gamma
+    rho = PULSE_RHO0 * (1.0 + _pulse(R) / b) ** (1.0 / gamma)
+    state = make_state(x, density=rho, mass=axisymmetric.ring_mass(x, rho, dx * dx),
+                       smoothing_length=1.3 * dx)
+    mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
+                     reference_sound_speed=np.array([PULSE_C0]), names=["water"],
+                     ambient_density=np.array([PULSE_RHO0]), ambient_energy=np.array([0.0]))
+    cfg = SPHConfig(dim=2, domain_lo=np.zeros(3), domain_hi=np.array([edge, edge, 0.0]),
+                    h_over_dx=1.3, alpha=0.1, delta=0.1, cfl=0.25, shifting=False,
+                    mirror_lo=(True, True, False), coordinates="axisymmetric",
+                    sponge_width=sponge_width, sponge_radius=edge if sponge_width else 0.0,
+                    sponge_strength=sponge_strength)
+    solver = SPHSolver(state, mats, cfg)
+    _run_to(solver, 1.0 / PULSE_C0)
+    pos = solver.state.position
+    R = np.hypot(pos[:, 0], pos[:, 1])
+    p = solver.fields()["pressure"]
+    which = np.digitize(R, RETURN_BINS) - 1
+    inside = (which >= 0) & (which < RETURN_BINS.size - 1)
+    return np.bincount(which[inside], p[inside]) / np.bincount(which[inside])
+
+
+def test_axisymmetric_sponge_absorbs_a_spherical_pulse():
+    """The far-field sponge in (r, z): a spherical pulse enters a layer of width 0.5 on
+    the circle R = 1.2.  The run is compared with the same run in water of radius 1.5 (whose
+    edge is not reached): the difference is what came back.  A returning spherical wave
+    grows as 1/R on its way in, so it is scaled by R/0.7 to the layer's inner edge and
+    compared there with the incident peak (exact linear solution: 2.45e-2 of the initial
+    peak).  Control: a free edge at R = 0.75 sends the pulse back whole into the band."""
+    incident = _exact_pulse(0.7, np.linspace(0.5, 0.9, 2001) / PULSE_C0).max()
+    centres = 0.5 * (RETURN_BINS[1:] + RETURN_BINS[:-1])
+    free = _pulse_profile_at_return(1.5, 0.0)
+
+    def returned(profile):
+        return np.abs((profile - free) * centres / 0.7).max() / incident
+
+    absorbed = returned(_pulse_profile_at_return(1.2, 0.5))
+    reflected = returned(_pulse_profile_at_return(0.75, 0.0))
+    print("returned / incident: with sponge", absorbed, "free edge", reflected)
+    # bins of 0.05 average the returned pulse (half-width 0.08) down to about half its peak
+    assert reflected > 0.25
+    assert absorbed < 0.02
