@@ -24,7 +24,7 @@ Each cell starts from the mean of the conserved variables of the profile over th
 sharp (a few 0.2 mm Lagrangian cells), and centre values put its discrete front up to half a
 cell off, by a different amount along a grid axis and a grid diagonal (at 4 mm the 1D grid
 then held 4 % more energy than the profile, the axisymmetric 1 %, and the axis gauge arrived
-1.2 % late; see validation/fv_far_field/RESULTS.md).
+0.8 % late against the 1D run at the same time step; validation/fv_far_field/DIAGNOSIS.md).
 """
 from dataclasses import dataclass, field
 
