@@ -25,6 +25,22 @@ from .flux import FLUXES
 from .mesh import StructuredMesh
 
 
+def primitive_health(rho, vel, p, e, p_min, cell_positions):
+    """None if every cell's (rho, u, p, e) is sound, else a line naming the first bad
+    cell; ``cell_positions()`` gives the cell centres (called only then)."""
+    bad = ~np.isfinite(rho) | (rho <= 0.0) | ~np.isfinite(p) | ~np.isfinite(e)
+    bad |= ~np.all(np.isfinite(vel), axis=1)
+    if p_min > -1e299:
+        # the EOS clips at p_min: a cell whose state lies below the cut-off shows p == p_min
+        bad |= p < p_min
+    if not bad.any():
+        return None
+    i = int(np.argmax(bad))
+    pos = cell_positions()[i]
+    return (f"FV cell {i} at {pos.tolist()}: density {rho[i]:.6g}, pressure {p[i]:.6g}, "
+            f"internal energy {e[i]:.6g}")
+
+
 class FVSolver:
     """Finite-volume solver on a structured mesh.
 
@@ -294,19 +310,8 @@ class FVSolver:
         return RegularGridInterpolator(grids, values)(coords)
 
     def health(self):
-        rho, vel, p, e = self.primitive_fields()
-        p_min = self.params[-1]
-        bad = ~np.isfinite(rho) | (rho <= 0.0) | ~np.isfinite(p) | ~np.isfinite(e)
-        bad |= ~np.all(np.isfinite(vel), axis=1)
-        if p_min > -1e299:
-            # the EOS clips at p_min: a cell whose state lies below the cut-off shows p == p_min
-            bad |= p < p_min
-        if not bad.any():
-            return None
-        i = int(np.argmax(bad))
-        pos = self.mesh.cell_positions()[i]
-        return (f"FV cell {i} at {pos.tolist()}: density {rho[i]:.6g}, pressure {p[i]:.6g}, "
-                f"internal energy {e[i]:.6g}")
+        return primitive_health(*self.primitive_fields(), self.params[-1],
+                                self.mesh.cell_positions)
 
     def diagnostics(self):
         vol = self.mesh.cell_volumes()

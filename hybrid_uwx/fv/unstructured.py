@@ -36,6 +36,7 @@ from .boundary import Boundary, state_vector
 from .eos_bridge import pressure_array, sound_speed_array, specific_energy_array
 from .fipy_mesh import FaceMesh, from_fipy
 from .flux import FLUXES, euler_flux
+from .solver import primitive_health
 
 NVAR = 5
 FIRST_ORDER, BARTH_JESPERSEN, VENKATAKRISHNAN = range(3)
@@ -483,18 +484,8 @@ class UnstructuredFVSolver:
         return value
 
     def health(self):
-        rho, vel, p, e = self.primitive_fields()
-        p_min = self.params[-1]
-        bad = ~np.isfinite(rho) | (rho <= 0.0) | ~np.isfinite(p) | ~np.isfinite(e)
-        bad |= ~np.all(np.isfinite(vel), axis=1)
-        if p_min > -1e299:
-            bad |= p < p_min
-        if not bad.any():
-            return None
-        i = int(np.argmax(bad))
-        pos = self.mesh.cell_centres[i]
-        return (f"FV cell {i} at {pos.tolist()}: density {rho[i]:.6g}, pressure {p[i]:.6g}, "
-                f"internal energy {e[i]:.6g}")
+        return primitive_health(*self.primitive_fields(), self.params[-1],
+                                lambda: self.mesh.cell_centres)
 
     def diagnostics(self):
         """Totals over the mesh's own measure (per radian or steradian on curved meshes)."""
