@@ -27,8 +27,12 @@ def _blast(mesh, kind, params, rho0, p0, **kw):
                     p0 * (1.0 + 4.0 * bump), boundaries=bcs, **kw)
 
 
+# the 3D and Mie-Gruneisen variants compile their own kernels (minutes on a cold cache):
+# in the slow set
 @pytest.mark.parametrize("characteristic", [True, False])
-@pytest.mark.parametrize("case", ["planar2d", "axisymmetric", "planar3d", "mie_gruneisen1d"])
+@pytest.mark.parametrize("case", ["planar2d", "axisymmetric",
+                                  pytest.param("planar3d", marks=pytest.mark.slow),
+                                  pytest.param("mie_gruneisen1d", marks=pytest.mark.slow)])
 def test_fused_rk2_step_equals_reference_loops(case, characteristic):
     """Same scheme, other loop order: equal to round-off (characteristic limiting differs by
     the finite-difference EOS derivatives of the reference, ~1e-7 relative in the slopes)."""
@@ -140,8 +144,10 @@ def test_hancock_spherical_acoustic_pulse_converges_at_second_order():
     assert order >= 1.8
 
 
+# every mesh with the first material by default, the other materials in the slow set
 @pytest.mark.parametrize("mesh_name", sorted(MESHES))
-@pytest.mark.parametrize("material", sorted(MATERIALS))
+@pytest.mark.parametrize("material", [m if k == 0 else pytest.param(m, marks=pytest.mark.slow)
+                                      for k, m in enumerate(sorted(MATERIALS))])
 def test_hancock_uniform_state_at_rest_stays_exactly_at_rest(mesh_name, material):
     mesh = MESHES[mesh_name]()
     kind, params, rho0, p0 = MATERIALS[material]

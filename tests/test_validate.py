@@ -11,8 +11,10 @@ from hybrid_uwx.io.shock_metrics import shock_metrics
 
 
 def test_validate_reports_every_gauge_and_exits_by_its_checks(tmp_path, monkeypatch, capsys):
-    # coarsest spacings the cases accept (dx = r0 / 2), to the 9 r0 arrival
-    tiny = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, t_end=8.5e-5, reference_dx=4e-4)
+    # coarsest spacings the cases accept (dx = r0 / 2, which needs a larger ball), to the
+    # 9 r0 arrival
+    tiny = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, t_end=8.5e-5,
+                         reference_dx=4e-4)
     monkeypatch.setitem(validate.MODES, "quick", tiny)
     report_file = tmp_path / "report.json"
     code = cli.main(["validate", "--quick", "--out", str(tmp_path / "runs"), "--json",
@@ -20,7 +22,7 @@ def test_validate_reports_every_gauge_and_exits_by_its_checks(tmp_path, monkeypa
     text = capsys.readouterr().out
     report = json.loads(report_file.read_text())
     assert code == (0 if report["pass"] else 1)
-    assert ("all" in text.splitlines()[-1]) == report["pass"]
+    assert text.splitlines()[-1].endswith("checks passed") == report["pass"]
     assert [g["r_over_r0"] for g in report["gauges"]] == [7.0, 9.0]
     for g in report["gauges"]:
         for source in ("axisym", "sph3d", "reference_1d", "zamyshlyaev"):
