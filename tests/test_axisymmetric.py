@@ -71,26 +71,33 @@ def _exact_pulse(R, t):
     return (a * _pulse(a) + b * _pulse(b)) / (2.0 * R)
 
 
-def _acoustic_pulse_errors(n, t_end=0.4 / PULSE_C0):
-    """Spherical pulse centred on the origin in the quarter meridian plane [0, 1]^2 (axis
-    images, symmetry plane z = 0); L2 error of p' over 0.15 < R < 0.6 (the reflection off
-    the free outer edge has not come back), overall and in 12-degree sectors along the
-    axis, at 45 degrees and along the r-axis, relative to the initial peak."""
-    dx = 1.0 / n
-    x = lattice([0.0, 0.0], [1.0, 1.0], dx)
+def _pulse_solver(x, dx, h_over_dx, alpha, edge, **far_field):
+    """Tait water rings at ``x`` holding the initial pulse, at rest, in the quarter
+    meridian plane [0, edge]^2 (axis images, symmetry plane z = 0)."""
     R = np.hypot(x[:, 0], x[:, 1])
     gamma = 7.0
     params = tait_params(PULSE_RHO0, PULSE_C0, gamma)
     b = PULSE_RHO0 * PULSE_C0 ** 2 / gamma
     rho = PULSE_RHO0 * (1.0 + _pulse(R) / b) ** (1.0 / gamma)
     state = make_state(x, density=rho, mass=axisymmetric.ring_mass(x, rho, dx * dx),
-                       smoothing_length=2.0 * dx)
+                       smoothing_length=h_over_dx * dx)
     mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
-                     reference_sound_speed=np.array([PULSE_C0]), names=["water"])
-    cfg = SPHConfig(dim=2, domain_lo=np.zeros(3), domain_hi=np.array([1.0, 1.0, 0.0]),
-                    h_over_dx=2.0, alpha=0.0, beta=0.0, delta=0.1, cfl=0.25, shifting=False,
-                    mirror_lo=(True, True, False), coordinates="axisymmetric")
-    solver = SPHSolver(state, mats, cfg)
+                     reference_sound_speed=np.array([PULSE_C0]), names=["water"],
+                     ambient_density=np.array([PULSE_RHO0]), ambient_energy=np.array([0.0]))
+    cfg = SPHConfig(dim=2, domain_lo=np.zeros(3), domain_hi=np.array([edge, edge, 0.0]),
+                    h_over_dx=h_over_dx, alpha=alpha, beta=0.0, delta=0.1, cfl=0.25,
+                    shifting=False, mirror_lo=(True, True, False),
+                    coordinates="axisymmetric", **far_field)
+    return SPHSolver(state, mats, cfg)
+
+
+def _acoustic_pulse_errors(n, t_end=0.4 / PULSE_C0):
+    """Spherical pulse centred on the origin in the quarter meridian plane [0, 1]^2 (axis
+    images, symmetry plane z = 0); L2 error of p' over 0.15 < R < 0.6 (the reflection off
+    the free outer edge has not come back), overall and in 12-degree sectors along the
+    axis, at 45 degrees and along the r-axis, relative to the initial peak."""
+    dx = 1.0 / n
+    solver = _pulse_solver(lattice([0.0, 0.0], [1.0, 1.0], dx), dx, 2.0, 0.0, 1.0)
     _run_to(solver, t_end)
     pos = solver.state.position
     R = np.hypot(pos[:, 0], pos[:, 1])
@@ -160,22 +167,9 @@ def _pulse_profile_at_return(edge, sponge_width, sponge_strength=10.0):
     dx = 1.0 / n
     x = lattice([0.0, 0.0], [edge, edge], dx)
     x = x[np.hypot(x[:, 0], x[:, 1]) < edge]
-    R = np.hypot(x[:, 0], x[:, 1])
-    gamma = 7.0
-    params = tait_params(PULSE_RHO0, PULSE_C0, gamma)
-    b = PULSE_RHO0 * PULSE_C0 ** 2 / gamma
-    rho = PULSE_RHO0 * (1.0 + _pulse(R) / b) ** (1.0 / gamma)
-    state = make_state(x, density=rho, mass=axisymmetric.ring_mass(x, rho, dx * dx),
-                       smoothing_length=1.3 * dx)
-    mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
-                     reference_sound_speed=np.array([PULSE_C0]), names=["water"],
-                     ambient_density=np.array([PULSE_RHO0]), ambient_energy=np.array([0.0]))
-    cfg = SPHConfig(dim=2, domain_lo=np.zeros(3), domain_hi=np.array([edge, edge, 0.0]),
-                    h_over_dx=1.3, alpha=0.1, delta=0.1, cfl=0.25, shifting=False,
-                    mirror_lo=(True, True, False), coordinates="axisymmetric",
-                    sponge_width=sponge_width, sponge_radius=edge if sponge_width else 0.0,
-                    sponge_strength=sponge_strength)
-    solver = SPHSolver(state, mats, cfg)
+    solver = _pulse_solver(x, dx, 1.3, 0.1, edge, sponge_width=sponge_width,
+                           sponge_radius=edge if sponge_width else 0.0,
+                           sponge_strength=sponge_strength)
     _run_to(solver, 1.0 / PULSE_C0)
     pos = solver.state.position
     R = np.hypot(pos[:, 0], pos[:, 1])
