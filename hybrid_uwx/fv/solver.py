@@ -25,6 +25,18 @@ from .flux import FLUXES
 from .mesh import StructuredMesh
 
 
+def run_to(solver, t_end, max_steps=10 ** 7, callback=None):
+    """Step any FV solver to ``t_end`` with its CFL step; ``callback(solver)`` after each
+    step.  Returns the number of steps."""
+    steps = 0
+    while solver.time < t_end * (1.0 - 1e-14) and steps < max_steps:
+        solver.advance(min(solver.stable_dt(), t_end - solver.time))
+        steps += 1
+        if callback is not None:
+            callback(solver)
+    return steps
+
+
 def primitive_health(rho, vel, p, e, p_min, cell_positions):
     """None if every cell's (rho, u, p, e) is sound, else a line naming the first bad
     cell; ``cell_positions()`` gives the cell centres (called only then)."""
@@ -333,14 +345,7 @@ class FVSolver:
     def run(self, t_end, max_steps=10 ** 7, callback=None):
         """Advance to t_end with CFL steps (convenience for tests and cases; the driver does
         the same through the protocol).  ``callback(solver)`` runs after each step."""
-        steps = 0
-        while self.time < t_end * (1.0 - 1e-14) and steps < max_steps:
-            dt = min(self.stable_dt(), t_end - self.time)
-            self.advance(dt)
-            steps += 1
-            if callback is not None:
-                callback(self)
-        return steps
+        return run_to(self, t_end, max_steps, callback)
 
 
 def periodic_axes(axes):

@@ -36,7 +36,7 @@ from .boundary import Boundary, state_vector
 from .eos_bridge import pressure_array, sound_speed_array, specific_energy_array
 from .fipy_mesh import FaceMesh, from_fipy
 from .flux import FLUXES, euler_flux
-from .solver import primitive_health
+from .solver import primitive_health, run_to
 
 NVAR = 5
 FIRST_ORDER, BARTH_JESPERSEN, VENKATAKRISHNAN = range(3)
@@ -503,11 +503,4 @@ class UnstructuredFVSolver:
 
     def run(self, t_end, max_steps=10 ** 7, callback=None):
         """Advance to t_end with CFL steps; ``callback(solver)`` after each step."""
-        steps = 0
-        while self.time < t_end * (1.0 - 1e-14) and steps < max_steps:
-            dt = min(self.stable_dt(), t_end - self.time)
-            self.advance(dt)
-            steps += 1
-            if callback is not None:
-                callback(self)
-        return steps
+        return run_to(self, t_end, max_steps, callback)
