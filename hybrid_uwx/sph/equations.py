@@ -92,7 +92,7 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
         inv_rhoi = 1.0 / rhoi
         mi = material[i]
         inv_w_dx = 1.0 / kernel_value(spacing[t], hi, dim)
-        # axisymmetric (x0 = r, x1 = z): 1/r with the axis floor, du_r/dr for the axis limit
+        # axisymmetric (x0 = r, x1 = z): 1/r floored at axis_floor h next to the axis
         inv_ri = 1.0 / max(xi0, axis_floor * hi) if axisym else 0.0
         flow = 0.0
         hoop_sum = 0.0
