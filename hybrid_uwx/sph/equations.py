@@ -29,6 +29,19 @@ symmetric smoothing length h_ij = (h_i + h_j)/2 and L_i the renormalisation matr
       de_i/dt = (1/(2 rho_i)) sum_j (p_i + p_j) u_ij . grad_i W_ij V_j
                 + (1/2) sum_j m_j Pi_ij u_ij . grad_i W_ij.
 
+With ``corrected_force`` (the UNDEX cases' ``--set pressure_force=corrected``) the
+pressure force and its work use the renormalisation matrices of both particles,
+      du_i/dt = -(1/rho_i) sum_j (p_i L_i + p_j L_j) grad_i W_ij V_j + viscosity,
+      de_i/dt = (p_i/rho_i) sum_j u_ij . L_i grad_i W_ij V_j + viscous heating:
+the pair term is still antisymmetric (momentum is conserved), the energy equation is still
+its exact work (energy is conserved), its pressure work is -(p_i/rho_i) times the
+corrected divergence of the continuity (so the expansion follows p dV), and a linear
+pressure field gets its exact gradient on a lattice.  The standard sum gives that gradient
+times m = -sum_j (x_j - x_i)_x d_x W_ij V_j, which is 0.974 in 2D and 0.979 in 3D at
+h = 1.3 dx (Wendland C2), so sound runs at sqrt(m) c0, 1.1-1.3 % slow
+(``tests/test_corrected_force.py``).  Wall ghosts take L = I; images take their source's
+reflected S L S.  Cost: nine more loads per pair.
+
 The same loop also sums the delta+ shifting vector of Sun et al. 2017 (CMAME 315:25),
 sum_j [1 + R (W_ij / W(dx_i))^4] grad_i W_ij V_j (n = 4), so shifting needs no extra
 pair pass; it is summed only when ``want_shift`` is set.
@@ -48,9 +61,9 @@ WALL_KIND = 1
 
 @njit(cache=True, parallel=True, fastmath={"contract", "arcp"})
 def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, material,
-                kind, correction, grad_rho, grad_rho_self, dim, alpha, beta, delta, gravity,
-                spacing, shift_r, want_shift, axisym, axis_floor, drho, dv, de, shift_sum,
-                max_mu):
+                kind, correction, source_correction, corrected_force, grad_rho, grad_rho_self,
+                dim, alpha, beta, delta, gravity, spacing, shift_r, want_shift, axisym,
+                axis_floor, drho, dv, de, shift_sum, max_mu):
     """Fill drho (nt,), dv (nt, 3), de (nt,), shift_sum (nt, 3), max_mu (nt,) for the
     targets.  ``mass`` is the mass in the artificial viscosity: the particle mass in
     Cartesian runs, the meridian areal mass rho_j A_j in axisymmetric ones (``axisym``, see
@@ -96,6 +109,7 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
         inv_ri = 1.0 / max(xi0, axis_floor * hi) if axisym else 0.0
         flow = 0.0
         hoop_sum = 0.0
+        hoop_z = 0.0
         div = 0.0
         diffusion = 0.0
         a0 = 0.0
@@ -134,9 +148,30 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
             lg2 = l20 * gw0 + l21 * gw1 + l22 * gw2
             div -= (du0 * lg0 + du1 * lg1 + du2 * lg2) * vol
             udotgw = du0 * gw0 + du1 * gw1 + du2 * gw2
-            psum = (pi + p[j]) * vol * inv_rhoi
             geometric = 1.0
-            if axisym:
+            if corrected_force:
+                # conservative corrected pressure force: (w p_i L_i + p_j L_j) grad W, its
+                # work p_i/rho_i w u_ij . L_i grad W (module docstring)
+                mj0 = (source_correction[j, 0, 0] * gw0 + source_correction[j, 0, 1] * gw1
+                       + source_correction[j, 0, 2] * gw2)
+                mj1 = (source_correction[j, 1, 0] * gw0 + source_correction[j, 1, 1] * gw1
+                       + source_correction[j, 1, 2] * gw2)
+                mj2 = (source_correction[j, 2, 0] * gw0 + source_correction[j, 2, 1] * gw1
+                       + source_correction[j, 2, 2] * gw2)
+                weight = 1.0
+                if axisym:
+                    rj = abs(x[j, 0])
+                    weight = rj * inv_ri
+                    geometric = 0.5 * (xi0 + rj) * inv_ri
+                    hoop_sum += (rj - xi0) * gw0 * vol
+                    hoop_z += (rj - xi0) * gw1 * vol
+                wpi = weight * pi * inv_rhoi * vol
+                pj = p[j] * inv_rhoi * vol
+                a0 -= wpi * lg0 + pj * mj0
+                a1 -= wpi * lg1 + pj * mj1
+                a2 -= wpi * lg2 + pj * mj2
+                work += wpi * (du0 * lg0 + du1 * lg1 + du2 * lg2)
+            elif axisym:
                 # variational ring forces (sph.axisymmetric): weight r_j / r_i, an axis
                 # image carrying the radius |r_j| of its ring (antisymmetric image pairs)
                 rj = abs(x[j, 0])
@@ -148,10 +183,11 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
                 hoop_sum += (rj - xi0) * gw0 * vol
                 geometric = 0.5 * (xi0 + rj) * inv_ri
             else:
+                psum = (pi + p[j]) * vol * inv_rhoi
                 a0 -= psum * gw0
                 a1 -= psum * gw1
                 a2 -= psum * gw2
-            work += 0.5 * psum * udotgw
+                work += 0.5 * psum * udotgw
             # Monaghan artificial viscosity, approaching pairs only
             udotx = du0 * dx0 + du1 * dx1 + du2 * dx2
             if udotx < 0.0:
@@ -190,11 +226,18 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, 
                 s2 += fac * gw2
         if axisym:
             # energy: the divergence that pairs with the variational forces, with the hoop
-            # term carrying the same discrete factor S_i as the hoop force (conservation);
+            # term carrying the same discrete factor S_i as the hoop force (conservation;
+            # S_i = 1 with the corrected force, whose L_i makes the weighted sum exact);
             # continuity: the corrected meridian divergence plus u_r / r, exact for a
             # linear velocity field, so the ring volumes keep tiling the meridian plane
-            a0 += pi * inv_rhoi * inv_ri * hoop_sum
-            work = visc_work - pi * inv_rhoi * (flow + vi0 * inv_ri * hoop_sum)
+            if corrected_force:
+                # S_i = e_r . L_i sum_j (|r_j| - r_i) grad W V_j: 1 away from the axis
+                hoop = l00 * hoop_sum + l01 * hoop_z
+                a0 += pi * inv_rhoi * inv_ri * hoop
+                work -= pi * inv_rhoi * vi0 * inv_ri * hoop
+            else:
+                a0 += pi * inv_rhoi * inv_ri * hoop_sum
+                work = visc_work - pi * inv_rhoi * (flow + vi0 * inv_ri * hoop_sum)
             div += vi0 * inv_ri
         drho[t] = -rhoi * div + diffusion
         dv[t, 0] = a0 + gravity[0]

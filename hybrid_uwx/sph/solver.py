@@ -105,6 +105,7 @@ class SPHConfig:
     sponge_centre: np.ndarray = field(default_factory=lambda: np.zeros(3))
     coordinates: str = "cartesian"
     axis_floor: float = 0.25
+    corrected_force: bool = False
 
     @property
     def axisymmetric(self):
@@ -302,8 +303,30 @@ class SPHSolver:
         shift_sum = np.empty((nf, 3))
         max_mu = np.empty(nf)
         spacing = h[fl] / cfg.h_over_dx
+        if cfg.corrected_force:
+            # L of every source: fluid particles their own, images their source's reflected
+            # (S L S, S = diag(sign)); a wall ghost the L interpolated at its mirror point,
+            # reflected across the wall, so that a uniform pressure is balanced at walls
+            full = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+            full[fl] = correction
+            img = full[src] * sign3[:, :, None] * sign3[:, None, :]
+            if gh.size:
+                l_ext = np.concatenate([full, img]).reshape(-1, 9)
+                l_gh = np.empty((gh.size, 9))
+                mls_interpolate(go, gn, mirror3, h[gh], X, volume, H, dim, kind == FLUID,
+                                l_ext, l_gh)
+                flip3 = np.ones((gh.size, 3))
+                flip3[:, :dim] = self.flip[gh]
+                l_gh = l_gh.reshape(-1, 3, 3) * flip3[:, :, None] * flip3[:, None, :]
+                ok = np.all(np.isfinite(l_gh), axis=(1, 2))
+                full[gh[ok]] = l_gh[ok]
+                img = full[src] * sign3[:, :, None] * sign3[:, None, :]
+            source_correction = np.concatenate([full, img])
+        else:
+            source_correction = np.zeros((1, 3, 3))
         fluid_rates(targets, fo, neighbours, X, V3, RHO, visc_mass, volume, P, C, H, material,
-                    kind, correction, GRAD, own_gradient, dim, cfg.alpha * cfg.viscosity_scale,
+                    kind, correction, source_correction, cfg.corrected_force, GRAD,
+                    own_gradient, dim, cfg.alpha * cfg.viscosity_scale,
                     cfg.beta * cfg.viscosity_scale, cfg.delta,
                     self._gravity, spacing, cfg.shift_r, want_shift, cfg.axisymmetric,
                     cfg.axis_floor, drho, dv, de, shift_sum, max_mu)
