@@ -47,7 +47,12 @@ class Mode:
     axisym_dx: float
     sph3d_dx: float
     size: float = 0.44          # water ball diameter [m]: gauge at 9 r0 + sponge + support
-    t_end: float = 1.7e-4       # 9 r0 arrival (~75 us) + 5 theta (~85 us)
+    # the finest axisymmetric run, compared with the 1D reference over the whole impulse
+    # window: a water disc large enough that nothing the sponge (inner radius 0.26 m) sends
+    # back reaches the 9 r0 gauge (0.162 m) before t_end (measured at 0.44 m: the 9 r0 tail
+    # sits 8-10 MPa above the 1D one from 120 us, and its impulse reads 10 % high)
+    axisym_size: float = 0.60
+    t_end: float = 1.9e-4       # 9 r0 arrival (~73 us) + 5 theta (~105 us)
     reference_dx: float = 1.0e-4
 
 
@@ -170,11 +175,14 @@ def validate(mode_name="quick", out="runs/validate", quiet=True, log=print):
     """Run the validation; returns the report dict (see ``to_json``)."""
     mode = MODES[mode_name]
     out = Path(out)
-    common = [f"t_end={mode.t_end}", f"size={mode.size}", "gauge_standoffs=7,9"]
+    common = [f"t_end={mode.t_end}", "gauge_standoffs=7,9"]
     runs = {}
-    plan = (("axisym", "undex-axisym", [f"dx={mode.axisym_dx}", "domain=disc"]),
-            ("axisym_matching", "undex-axisym", [f"dx={mode.sph3d_dx}", "domain=disc"]),
-            ("sph3d", "undex-3d", [f"dx={mode.sph3d_dx}", "domain=ball", "octant=true"]))
+    plan = (("axisym", "undex-axisym", [f"dx={mode.axisym_dx}", "domain=disc",
+                                        f"size={mode.axisym_size}"]),
+            ("axisym_matching", "undex-axisym", [f"dx={mode.sph3d_dx}", "domain=disc",
+                                                 f"size={mode.size}"]),
+            ("sph3d", "undex-3d", [f"dx={mode.sph3d_dx}", "domain=ball", "octant=true",
+                                   f"size={mode.size}"]))
     for name, case_name, overrides in plan:
         log(f"validate: {name} ({case_name}, {overrides[0]}) ...")
         runs[name] = _sph_run(name, case_name, overrides + common, out, quiet)

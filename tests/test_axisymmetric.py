@@ -17,8 +17,9 @@ def _run_to(solver, t_end):
         solver.advance(min(solver.stable_dt(), t_end - solver.time))
 
 
-@pytest.mark.parametrize("corrected", [False, True])
-def test_uniform_water_at_rest_stays_at_rest_next_to_the_axis(corrected):
+@pytest.mark.parametrize("corrected,viscosity_form",
+                         [(False, "monaghan"), (True, "monaghan"), (True, "bulk")])
+def test_uniform_water_at_rest_stays_at_rest_next_to_the_axis(corrected, viscosity_form):
     """Mie-Gruneisen water at 1e5 Pa in a (r, z) box: axis images, symmetry plane z = 0,
     ghost walls at r = R and z = Z; 1000 steps of the shock-case scheme (AV, delta-SPH,
     variable h, shifting).  Acceptance: p within 0.1 % of ambient, |u| < 1e-6 c."""
@@ -41,7 +42,8 @@ def test_uniform_water_at_rest_stays_at_rest_next_to_the_axis(corrected):
     cfg = SPHConfig(dim=2, domain_lo=np.zeros(3), domain_hi=np.array([hi, hi, 0.0]),
                     h_over_dx=1.3, alpha=1.0, beta=2.0, delta=0.1, cfl=0.3, shifting=True,
                     mirror_lo=(True, True, False), variable_h=True,
-                    coordinates="axisymmetric", corrected_force=corrected)
+                    coordinates="axisymmetric", corrected_force=corrected,
+                    viscosity_form=viscosity_form)
     solver = SPHSolver(state, mats, cfg, np.concatenate([np.zeros((fluid.n, 2)), mirror]),
                        np.concatenate([np.ones((fluid.n, 2)), flip]))
     for _ in range(1000):

@@ -1,7 +1,8 @@
-"""The corrected pressure force, -(1/rho_i) sum_j (w p_i L_i + p_j L_j) grad W V_j, against
-exact references: linear acoustics (wave speed c0 on a lattice), exact conservation of
-momentum and energy by the semi-discrete sums (drift falling with the time step), and the
-rest state next to the axis in (r, z)."""
+"""The corrected pressure force, -(1/rho_i) sum_j (w p_i L_i + p_j L_j) grad W V_j, and the
+bulk artificial viscosity q = rho (beta (h D)^2 - alpha c h D), against exact references:
+linear acoustics (wave speed c0 on a lattice), the analytic q and p dV work of a uniform
+compression, exact conservation of momentum and energy by the semi-discrete sums (drift
+falling with the time step)."""
 import dataclasses
 
 import numpy as np
@@ -65,7 +66,7 @@ def test_corrected_force_carries_sound_at_c0_on_a_lattice():
     assert abs(standard - np.sqrt(m)) < 2e-3
 
 
-def _ring_pulse(corrected, cfl, alpha=0.5):
+def _ring_pulse(corrected, cfl, alpha=0.5, viscosity_form="monaghan"):
     """Tait pulse off the centre, on the axis, with an axial drift, in the full meridian
     half-plane (no walls or symmetry planes: every force is a pair or hoop term); AV on so
     that the viscous pairs are part of the check.  Returns (before, after) diagnostics and
@@ -84,7 +85,7 @@ def _ring_pulse(corrected, cfl, alpha=0.5):
     cfg = SPHConfig(dim=2, domain_lo=np.array([0.0, -1.0, 0.0]),
                     domain_hi=np.array([1.0, 1.0, 0.0]), h_over_dx=1.3, alpha=alpha,
                     delta=0.0, cfl=cfl, shifting=False, coordinates="axisymmetric",
-                    corrected_force=corrected)
+                    corrected_force=corrected, viscosity_form=viscosity_form, beta=1.0)
     solver = SPHSolver(state, mats, cfg)
     before = solver.diagnostics()
     _run_to(solver, 0.15 / c0)
@@ -102,13 +103,14 @@ def _ring_pulse_acoustic_energy():
     return float(np.sum(mass * (c0 * c0 * drho) ** 2 / (2.0 * rho0 ** 2 * c0 ** 2)))
 
 
-def test_corrected_ring_force_conserves_axial_momentum_and_energy():
+@pytest.mark.parametrize("viscosity_form", ["monaghan", "bulk"])
+def test_corrected_ring_force_conserves_axial_momentum_and_energy(viscosity_form):
     """Pairs (w p_i L_i + p_j L_j) are antisymmetric, axis images included, so sum m u_z
     holds to round-off; the energy equation is their exact work, so the energy drift is
     the time integrator's and falls as dt^2 (second order) when the step is halved."""
     drifts = []
     for cfl in (0.2, 0.1):
-        before, after = _ring_pulse(True, cfl)
+        before, after = _ring_pulse(True, cfl, viscosity_form=viscosity_form)
         assert after["mass"] == pytest.approx(before["mass"], rel=1e-14)
         mz = abs(after["momentum"][1] - before["momentum"][1])
         assert mz < 1e-13 * abs(before["momentum"][1])
@@ -145,3 +147,39 @@ def test_corrected_force_conserves_momentum_in_a_periodic_box(dim, cells):
         solver.advance(solver.stable_dt())
     p1 = np.array(solver.diagnostics()["momentum"])
     assert np.abs(p1 - p0).max() < 1e-12 * scale
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_bulk_viscosity_and_its_work_under_uniform_compression(dim):
+    """u = -eps x on a jittered block with a free edge: the corrected divergence is exactly
+    -d eps on every particle, so the viscous pressure is q = rho (beta (h d eps)^2 + alpha c
+    h d eps) and the internal-energy rate is (p + q) d eps / rho, edges included."""
+    rng = np.random.default_rng(5)
+    cells = 10 if dim == 2 else 6
+    dx = 1.0 / cells
+    x = lattice([0.0] * dim, [1.0] * dim, dx) + rng.uniform(-0.15, 0.15, (cells ** dim, dim)) * dx
+    gamma, c0, rho0 = 7.0, 30.0, 1000.0
+    params = tait_params(rho0, c0, gamma)
+    eps = 0.4
+    rho = np.full(x.shape[0], 1.01 * rho0)
+    h = 1.3 * dx
+    state = make_state(x, velocity=-eps * x, density=rho, mass=rho * dx ** dim,
+                       smoothing_length=h)
+    mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
+                     reference_sound_speed=np.array([c0]), names=["water"])
+    alpha, beta = 0.3, 1.0
+    cfg = SPHConfig(dim=dim, domain_lo=np.zeros(3), domain_hi=np.ones(3), h_over_dx=1.3,
+                    alpha=alpha, beta=beta, delta=0.0, shifting=False, corrected_force=True,
+                    viscosity_form="bulk")
+    solver = SPHSolver(state, mats, cfg)
+    s = solver.state
+    rates = solver._evaluate(s.position.copy(), s.velocity.copy(), s.density.copy(),
+                             s.internal_energy.copy(), s.smoothing_length.copy())
+    rate = dim * eps
+    p = rates["p"][0]
+    c = rates["c"][0]
+    q = rho[0] * (beta * (h * rate) ** 2 + alpha * c * h * rate)
+    expected = (p + q) * rate / rho[0]
+    print("q", q, "p", p, "de/dt", rates["de"][:3], "expected", expected)
+    np.testing.assert_allclose(rates["de"], expected, rtol=1e-9)
+    np.testing.assert_allclose(rates["drho"], rho[0] * rate, rtol=1e-9)

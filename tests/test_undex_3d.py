@@ -78,8 +78,9 @@ def test_coarse_undex_3d_is_spherical(coarse_run):
     assert gauges["d_7r0"]["peak_pa"] == pytest.approx(axes[0], rel=0.03)
 
 
-@pytest.mark.xfail(strict=True, reason="measured SPH peak about 40 % below the 1D "
-                   "reference at dx = 5 mm (bench/UNDEX_RESULTS.md); the bound is 25 %")
+@pytest.mark.xfail(strict=True, reason="measured SPH peak 28.5 % below the 1D reference "
+                   "at dx = 5 mm (141.8 against 198.3 MPa; 43.8 % with the Monaghan viscosity "
+                   "and the standard force); the bound is 25 %")
 def test_coarse_undex_3d_peak_within_the_resolution_bound_of_the_1d_reference(coarse_run,
                                                                               reference):
     bound = 0.05 * DX / 1e-3

@@ -14,8 +14,8 @@ from hybrid_uwx.io.shock_metrics import shock_metrics
 def test_validate_reports_every_gauge_and_exits_by_its_checks(tmp_path, monkeypatch, capsys):
     # coarsest spacings the cases accept (dx = r0 / 2, which needs a larger ball), to the
     # 9 r0 arrival
-    tiny = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, t_end=8.5e-5,
-                         reference_dx=4e-4)
+    tiny = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, axisym_size=0.46,
+                         t_end=8.5e-5, reference_dx=4e-4)
     monkeypatch.setitem(validate.MODES, "quick", tiny)
     report_file = tmp_path / "report.json"
     code = cli.main(["validate", "--quick", "--out", str(tmp_path / "runs"), "--json",
@@ -66,10 +66,10 @@ def test_validate_refuses_a_run_folder_of_another_case(tmp_path, capsys):
 def test_validate_runs_the_1d_reference_again_for_other_settings(tmp_path):
     """The cached 1D reference is reused only for the cell size, end time and gauges it was
     run for."""
-    short = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, t_end=2e-5,
-                          reference_dx=4e-4)
-    longer = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, t_end=3e-5,
-                           reference_dx=4e-4)
+    short = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, axisym_size=0.46,
+                          t_end=2e-5, reference_dx=4e-4)
+    longer = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, axisym_size=0.46,
+                           t_end=3e-5, reference_dx=4e-4)
     t_short, _, wall_short, _ = validate._reference(short, tmp_path)
     t_again, _, wall_again, _ = validate._reference(short, tmp_path)
     assert wall_again == wall_short   # read from the cache, not run again

@@ -69,6 +69,7 @@ def build(case):
                     h_over_dx=case["h_over_dx"], alpha=case["alpha"], beta=case["beta"],
                     delta=case["delta"], cfl=case["cfl"], shifting=False,
                     corrected_force=case["pressure_force"] == "corrected",
+                    viscosity_form=case["viscosity_form"],
                     mirror_lo=(True, half_space, False), variable_h=case["variable_h"],
                     sponge_width=case["sponge_width"], sponge_strength=case["sponge_strength"],
                     sponge_radius=half if case["domain"] == "disc" else 0.0,

@@ -20,6 +20,20 @@ Time step (Monaghan 1992; Monaghan 2005): dt = min(cfl min_i h_i / (c_i + |u_i| 
 (alpha c_i + beta mu_i)), 0.25 min_i sqrt(h_i/|a_i|)), with each particle's own sound
 speed, so that the step follows the fastest material (detonation products at 5-7 km/s).
 
+Artificial viscosity (``viscosity_form``): "monaghan" (default), the pair term of
+``equations``; or "bulk", a scalar viscous pressure added to the pressure of the pair sums,
+      q_i = rho_i (beta (h_i D_i)^2 - alpha c_i h_i D_i)   where D_i < 0, else 0,
+with D_i the corrected velocity divergence (``operators.corrected_divergence``, plus
+u_r/r in (r, z)), the von Neumann-Richtmyer (1950) form with the linear term of Landshoff
+(1955), as hydrocodes use it in SPH (AUTODYN's bulk viscosity).  Its continuum viscosity
+for a compression is alpha c h in every dimension and in (r, z) alike (no lattice or
+dimension factor: D_i is exact for linear flow), it acts on compression only (rigid
+motion and shear give D_i = 0), and it enters the momentum and energy sums exactly as the
+pressure does, so momentum and energy stay conserved and its heating, -(q_i/rho_i) D_i,
+is never negative.  The Monaghan term's compression viscosity is 3/(2(d + 2)) alpha c h,
+so bulk alpha = 0.375 matches Monaghan alpha = 1 in 3D.  Its time step uses mu_i =
+h_i |D_i| in the formula above.
+
 Multi-material runs: every particle carries a material index into ``Materials`` (its own
 EOS, reference sound speed and, for the sponge, ambient state) and its own mass.  The
 pressure, viscous and divergence terms act between all pairs (the materials push on each
@@ -106,6 +120,7 @@ class SPHConfig:
     coordinates: str = "cartesian"
     axis_floor: float = 0.25
     corrected_force: bool = False
+    viscosity_form: str = "monaghan"
 
     @property
     def axisymmetric(self):
@@ -139,6 +154,8 @@ class SPHSolver:
                  mirror=None, flip=None):
         self.state = state
         self.materials = materials
+        if config.viscosity_form not in ("monaghan", "bulk"):
+            raise ValueError('viscosity_form must be "monaghan" or "bulk"')
         if config.coordinates not in ("cartesian", "axisymmetric"):
             raise ValueError(f"coordinates must be 'cartesian' or 'axisymmetric', got "
                              f"{config.coordinates!r}")
@@ -303,6 +320,24 @@ class SPHSolver:
         shift_sum = np.empty((nf, 3))
         max_mu = np.empty(nf)
         spacing = h[fl] / cfg.h_over_dx
+        alpha_pairs = cfg.alpha * cfg.viscosity_scale
+        beta_pairs = cfg.beta * cfg.viscosity_scale
+        bulk_mu = None
+        if cfg.viscosity_form == "bulk":
+            # bulk artificial viscosity on the corrected divergence (module docstring):
+            # q_i = rho_i (beta (h_i div_i)^2 - alpha c_i h_i div_i) where div_i < 0
+            div = np.empty(nf)
+            operators.corrected_divergence(targets, fo, neighbours, X, volume, H, dim,
+                                           correction, V3, div)
+            if cfg.axisymmetric:
+                div += v3[fl, 0] / np.maximum(x3[fl, 0], cfg.axis_floor * h[fl])
+            hd = h[fl] * np.minimum(div, 0.0)
+            q = rho[fl] * (cfg.beta * hd * hd - cfg.alpha * c[fl] * hd)
+            q_all = np.zeros(n)
+            q_all[fl] = q
+            P = P + extend(q_all)
+            alpha_pairs = beta_pairs = 0.0
+            bulk_mu = -hd
         if cfg.corrected_force:
             # L of every source: fluid particles their own, images their source's reflected
             # (S L S, S = diag(sign)); a wall ghost the L interpolated at its mirror point,
@@ -326,12 +361,13 @@ class SPHSolver:
             source_correction = np.zeros((1, 3, 3))
         fluid_rates(targets, fo, neighbours, X, V3, RHO, visc_mass, volume, P, C, H, material,
                     kind, correction, source_correction, cfg.corrected_force, GRAD,
-                    own_gradient, dim, cfg.alpha * cfg.viscosity_scale,
-                    cfg.beta * cfg.viscosity_scale, cfg.delta,
+                    own_gradient, dim, alpha_pairs, beta_pairs, cfg.delta,
                     self._gravity, spacing, cfg.shift_r, want_shift, cfg.axisymmetric,
                     cfg.axis_floor, drho, dv, de, shift_sum, max_mu)
         if cfg.sponge_width > 0.0:
             self._sponge(x3, v3, rho, e, drho, dv, de)
+        if bulk_mu is not None:
+            max_mu = bulk_mu
         rates = {"drho": drho, "dv": dv[:, :dim], "de": de, "p": p, "c": c, "max_mu": max_mu}
         if cfg.variable_h:
             # Benz (1990): dh/dt = -(h / (d rho)) drho/dt.  In (r, z) rings follow the
@@ -396,8 +432,9 @@ class SPHSolver:
         h = self.state.smoothing_length[fl]
         c = r["c"][fl]
         speed = np.linalg.norm(self.state.velocity[fl], axis=1)
-        alpha = cfg.alpha * cfg.viscosity_scale
-        beta = cfg.beta * cfg.viscosity_scale
+        scale = cfg.viscosity_scale if cfg.viscosity_form == "monaghan" else 1.0
+        alpha = cfg.alpha * scale
+        beta = cfg.beta * scale
         dt_cv = cfg.cfl * np.min(h / (c + speed + 0.6 * (alpha * c + beta * r["max_mu"])))
         acc = np.linalg.norm(r["dv"], axis=1).max()
         dt_f = 0.25 * np.sqrt(h.min() / acc) if acc > 0 else np.inf
