@@ -49,21 +49,21 @@ round-off, the pairs with axis images (below) included (measured in
 ``tests/test_axisymmetric.py``).  The masses are constant, so the
 total mass is exact.
 
-**Corrected ring force** (``SPHConfig.corrected_force``; ``--set pressure_force=corrected``
-in the UNDEX cases, not their default): the
-pair term becomes [w_ij p_i L_i + p_j L_j] grad W_ij A_j, the energy's pair divergence
+**Corrected ring force** (``SPHConfig.corrected_force``; default of the UNDEX cases
+together with the bulk viscosity of ``sph.solver``): the pair term becomes
+[w_ij p_i L_i + p_j L_j] grad W_ij A_j, the energy's pair divergence
 sum_j w_ij (u_j - u_i) . L_i grad W_ij A_j, and S_i becomes e_r . L_i sum_j (|r_j| - r_i)
 grad W_ij A_j, which is 1 wherever the sums are complete (L_i M_i = I).  The ring pair
 force 2 pi A_i A_j (r_j p_i L_i + r_i p_j L_j) grad W stays antisymmetric (images take
 the reflected S L_j S; axial momentum is conserved to round-off), the energy equation is
 still its exact work, and a linear pressure gets its exact gradient, where the plain sum
 gives it times the lattice factor 0.974 at h = 1.3 dx (sound 1.3 % slow; physics in
-``equations.py``).  Measured in ``undex-axisym`` at 1 mm against the 1D reference
-(validate settings): arrival +1.77/+1.70 % -> +0.93/+0.77 % (7/9 r0), peak -9.9/-11.6 %
--> -8.8/-10.5 %; every direction moves closer to the reference in peak and arrival, the
-45-degree one most, so the spread over directions grows from 1.4/2.1 % to 3.2/3.0 %; the
-3D diagonal gains most too (4 mm: spread 3.5 -> 4.9 %, axisymmetric-3D peak -5.0 -> -5.7 %),
-which is why it is not the default.
+``equations.py``).  Measured in ``undex-axisym`` at 1 mm against the 1D reference, with
+the Monaghan viscosity: arrival +1.77/+1.70 % -> +0.93/+0.77 % (7/9 r0), peak
+-9.9/-11.6 % -> -8.8/-10.5 %, but the direction spread grows from 1.4/2.1 % to 3.2/3.0 %
+(the Monaghan term's dissipation depends on the lattice direction); with the bulk
+viscosity (alpha 0.3, beta 1) the spread is 0.3/0.1 % and the peak -4.6/-6.4 %
+(``validation/undex_shock/RESULTS.md``).
 
 Further terms:
 

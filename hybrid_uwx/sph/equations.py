@@ -29,7 +29,7 @@ symmetric smoothing length h_ij = (h_i + h_j)/2 and L_i the renormalisation matr
       de_i/dt = (1/(2 rho_i)) sum_j (p_i + p_j) u_ij . grad_i W_ij V_j
                 + (1/2) sum_j m_j Pi_ij u_ij . grad_i W_ij.
 
-With ``corrected_force`` (the UNDEX cases' ``--set pressure_force=corrected``) the
+With ``corrected_force`` (``pressure_force = "corrected"``, the UNDEX cases' default) the
 pressure force and its work use the renormalisation matrices of both particles,
       du_i/dt = -(1/rho_i) sum_j (p_i L_i + p_j L_j) grad_i W_ij V_j + viscosity,
       de_i/dt = (p_i/rho_i) sum_j u_ij . L_i grad_i W_ij V_j + viscous heating:
@@ -39,8 +39,9 @@ corrected divergence of the continuity (so the expansion follows p dV), and a li
 pressure field gets its exact gradient on a lattice.  The standard sum gives that gradient
 times m = -sum_j (x_j - x_i)_x d_x W_ij V_j, which is 0.974 in 2D and 0.979 in 3D at
 h = 1.3 dx (Wendland C2), so sound runs at sqrt(m) c0, 1.1-1.3 % slow
-(``tests/test_corrected_force.py``).  Wall ghosts take L = I; images take their source's
-reflected S L S.  Cost: nine more loads per pair.
+(``tests/test_corrected_force.py``).  Images take their source's reflected S L S and wall
+ghosts the L interpolated at their mirror point, reflected (``SPHSolver._evaluate``), so a
+uniform pressure stays balanced at walls and axes.  Cost: nine more loads per pair.
 
 The same loop also sums the delta+ shifting vector of Sun et al. 2017 (CMAME 315:25),
 sum_j [1 + R (W_ij / W(dx_i))^4] grad_i W_ij V_j (n = 4), so shifting needs no extra

@@ -25,12 +25,12 @@ Artificial viscosity (``viscosity_form``): "monaghan" (default), the pair term o
       q_i = rho_i (beta (h_i D_i)^2 - alpha c_i h_i D_i)   where D_i < 0, else 0,
 with D_i the corrected velocity divergence (``operators.corrected_divergence``, plus
 u_r/r in (r, z)), the von Neumann-Richtmyer (1950) form with the linear term of Landshoff
-(1955), as hydrocodes use it in SPH (AUTODYN's bulk viscosity).  Its continuum viscosity
-for a compression is alpha c h in every dimension and in (r, z) alike (no lattice or
-dimension factor: D_i is exact for linear flow), it acts on compression only (rigid
-motion and shear give D_i = 0), and it enters the momentum and energy sums exactly as the
-pressure does, so momentum and energy stay conserved and its heating, -(q_i/rho_i) D_i,
-is never negative.  The Monaghan term's compression viscosity is 3/(2(d + 2)) alpha c h,
+(1955), the bulk viscosity of Lagrangian hydrocodes.  Its continuum viscosity for a
+compression is alpha c h in every dimension and in (r, z) alike (no lattice or dimension
+factor: D_i is exact for linear flow), it acts on compression only (rigid motion and shear
+give D_i = 0), and it enters the momentum and energy sums exactly as the pressure does, so
+momentum and energy stay conserved; with the corrected force its heating is exactly
+-(q_i/rho_i) D_i >= 0 on every particle.  Wall ghosts carry q = 0.  The Monaghan term's compression viscosity is 3/(2(d + 2)) alpha c h,
 so bulk alpha = 0.375 matches Monaghan alpha = 1 in 3D.  Its time step uses mu_i =
 h_i |D_i| in the formula above.
 

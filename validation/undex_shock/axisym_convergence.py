@@ -4,9 +4,10 @@ resolution study of the issue (dx = 4, 2, 1 mm), with the observed order of each
     python validation/undex_shock/axisym_convergence.py [--dx 0.004 0.002 0.001]
            [--runs DIR] [--alpha A --beta B]
 
-Each spacing runs through the driver into DIR/dx<mm> with the settings of
-``hybrid-uwx validate`` (water disc of diameter 0.44 m, t_end 170 us, gauges at 7 and 9 r0
-on the axis, the r-axis and at 45 degrees); an existing finished run with the same case is
+Each spacing runs through the driver into DIR/dx<mm> with the settings of the finest
+axisymmetric run of ``hybrid-uwx validate --full`` (water disc of diameter
+``Mode.axisym_size``, 0.6 m, t_end 190 us, gauges at 7 and 9 r0 on the axis, the r-axis and
+at 45 degrees; the case's own scheme defaults); an existing finished run with the same case is
 reused, an interrupted one resumes.  The 1D reference runs at 0.1 mm cells.  Writes
 ``AXISYM_CONVERGENCE.md`` and ``axisym_convergence.png`` beside this file (with --alpha/
 --beta: ``..._alpha<A>.md``, the artificial-viscosity sensitivity).
@@ -34,7 +35,7 @@ def study(dxs, runs, alpha=None, beta=None):
     reference = {k: shock_metrics(t1, p1[i]) for i, k in enumerate(STANDOFFS)}
     rows = []
     for dx in dxs:
-        overrides = [f"dx={dx}", "domain=disc", f"t_end={mode.t_end}", f"size={mode.size}",
+        overrides = [f"dx={dx}", "domain=disc", f"t_end={mode.t_end}", f"size={mode.axisym_size}",
                      "gauge_standoffs=7,9"] + extra
         summary, times, table = _sph_run(f"dx{dx * 1e3:g}mm", "undex-axisym", overrides, runs,
                                          quiet=True)
@@ -62,7 +63,7 @@ def report(ref, rows, suffix=""):
              "Errors of the direction-mean (axis, r-axis, 45 degrees) against the 1D spherical "
              "reference at 0.1 mm; spread = (max - min)/mean of the three peaks.  Energy change: "
              "total energy at the end relative to the start, which includes what the sponge "
-             "takes out once the shock reaches it (about 85 us), so it is not a conservation "
+             "takes out once the shock reaches it (about 140 us), so it is not a conservation "
              "error.",
              "",
              "| dx [mm] | rings | steps | wall [s] | energy change | R/r0 | peak err | arrival err "
