@@ -30,9 +30,10 @@ compression is alpha c h in every dimension and in (r, z) alike (no lattice or d
 factor: D_i is exact for linear flow), it acts on compression only (rigid motion and shear
 give D_i = 0), and it enters the momentum and energy sums exactly as the pressure does, so
 momentum and energy stay conserved; with the corrected force its heating is exactly
--(q_i/rho_i) D_i >= 0 on every particle.  Wall ghosts carry q = 0.  The Monaghan term's compression viscosity is 3/(2(d + 2)) alpha c h,
-so bulk alpha = 0.375 matches Monaghan alpha = 1 in 3D.  Its time step uses mu_i =
-h_i |D_i| in the formula above.
+-(q_i/rho_i) D_i >= 0 on every particle.  Wall ghosts carry q = 0.  The Monaghan term's
+compression viscosity is 3/(2(d + 2)) alpha c h, so bulk alpha = 0.3 matches Monaghan
+alpha = 1 in 3D (and in (r, z), where the Monaghan term is scaled by 4/5), 0.375 in 2D.
+Its time step uses mu_i = h_i |D_i| in the formula above.
 
 Multi-material runs: every particle carries a material index into ``Materials`` (its own
 EOS, reference sound speed and, for the sponge, ambient state) and its own mass.  The
