@@ -214,27 +214,37 @@ def test_spherical_acoustic_pulse_converges_in_every_direction():
     assert fine["all"] < 0.01
 
 
+PULSE_RHO0, PULSE_SOUND = 1000.0, 50.0
+
+
+def axial_pulse_solver(n, amplitude, **config):
+    """Tait water (c0 = 50 m/s) on an n x 2n lattice of the full meridian half-plane
+    [0, 1] x [-1, 1] (free surface, no walls or symmetry planes), a Gaussian density pulse
+    of relative ``amplitude`` centred on the axis at z = 0.2, a uniform axial drift of
+    0.5 m/s; ``config`` completes the SPHConfig.  Returns (solver, c0)."""
+    dx = 1.0 / n
+    x = lattice([0.0, -1.0], [1.0, 1.0], dx)
+    rho0, c0 = PULSE_RHO0, PULSE_SOUND
+    params = tait_params(rho0, c0, 7.0)
+    R = np.hypot(x[:, 0], x[:, 1] - 0.2)
+    rho = rho0 * (1.0 + amplitude * np.exp(-(R / 0.15) ** 2))
+    state = make_state(x, velocity=np.tile([0.0, 0.5], (x.shape[0], 1)), density=rho,
+                       mass=axisymmetric.ring_mass(x, rho, dx * dx), smoothing_length=1.3 * dx)
+    mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
+                     reference_sound_speed=np.array([c0]), names=["water"])
+    cfg = SPHConfig(dim=2, domain_lo=np.array([0.0, -1.0, 0.0]),
+                    domain_hi=np.array([1.0, 1.0, 0.0]), h_over_dx=1.3, shifting=False,
+                    coordinates="axisymmetric", **config)
+    return SPHSolver(state, mats, cfg), c0
+
+
 def test_axisymmetric_mass_is_exact_and_axial_momentum_is_conserved():
     """A Tait-water pulse off the centre, on the axis, with a uniform axial drift, in the
     full meridian half-plane (free surface, no walls or symmetry planes): no external
     force, so sum m u_z must stay at its initial value: every pair cancels, those of a
     ring with an axis image included (the image carries its ring's radius |r_j|), so
     the drift is round-off of the total."""
-    n = 40
-    dx = 1.0 / n
-    x = lattice([0.0, -1.0], [1.0, 1.0], dx)
-    gamma, c0, rho0 = 7.0, 50.0, 1000.0
-    params = tait_params(rho0, c0, gamma)
-    R = np.hypot(x[:, 0], x[:, 1] - 0.2)
-    rho = rho0 * (1.0 + 1e-3 * np.exp(-(R / 0.15) ** 2))
-    state = make_state(x, velocity=np.tile([0.0, 0.5], (x.shape[0], 1)), density=rho,
-                       mass=axisymmetric.ring_mass(x, rho, dx * dx), smoothing_length=1.3 * dx)
-    mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
-                     reference_sound_speed=np.array([c0]), names=["water"])
-    cfg = SPHConfig(dim=2, domain_lo=np.array([0.0, -1.0, 0.0]),
-                    domain_hi=np.array([1.0, 1.0, 0.0]), h_over_dx=1.3, alpha=0.1,
-                    delta=0.1, cfl=0.25, shifting=False, coordinates="axisymmetric")
-    solver = SPHSolver(state, mats, cfg)
+    solver, c0 = axial_pulse_solver(40, 1e-3, alpha=0.1, delta=0.1, cfl=0.25)
     before = solver.diagnostics()
     _run_to(solver, 0.2 / c0)
     after = solver.diagnostics()

@@ -12,10 +12,12 @@ import hybrid_uwx
 from hybrid_uwx.cases import acoustic_pulse
 from hybrid_uwx.cases.sph_common import lattice
 from hybrid_uwx.eos.core import TAIT, tait_params
-from hybrid_uwx.sph import axisymmetric
 from hybrid_uwx.sph.kernels import kernel_and_gradient_factor
 from hybrid_uwx.sph.solver import Materials, SPHConfig, SPHSolver
 from hybrid_uwx.sph.state import make_state
+from test_axisymmetric import PULSE_RHO0, axial_pulse_solver
+
+PULSE_CELLS, PULSE_AMPLITUDE = 30, 1e-2
 
 
 def _run_to(solver, t_end):
@@ -67,40 +69,23 @@ def test_corrected_force_carries_sound_at_c0_on_a_lattice():
 
 
 def _ring_pulse(corrected, cfl, alpha=0.5, viscosity_form="monaghan"):
-    """Tait pulse off the centre, on the axis, with an axial drift, in the full meridian
-    half-plane (no walls or symmetry planes: every force is a pair or hoop term); AV on so
-    that the viscous pairs are part of the check.  Returns (before, after) diagnostics and
-    the largest kinetic energy of the pulse."""
-    n = 30
-    dx = 1.0 / n
-    x = lattice([0.0, -1.0], [1.0, 1.0], dx)
-    gamma, c0, rho0 = 7.0, 50.0, 1000.0
-    params = tait_params(rho0, c0, gamma)
-    R = np.hypot(x[:, 0], x[:, 1] - 0.2)
-    rho = rho0 * (1.0 + 1e-2 * np.exp(-(R / 0.15) ** 2))
-    state = make_state(x, velocity=np.tile([0.0, 0.5], (x.shape[0], 1)), density=rho,
-                       mass=axisymmetric.ring_mass(x, rho, dx * dx), smoothing_length=1.3 * dx)
-    mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
-                     reference_sound_speed=np.array([c0]), names=["water"])
-    cfg = SPHConfig(dim=2, domain_lo=np.array([0.0, -1.0, 0.0]),
-                    domain_hi=np.array([1.0, 1.0, 0.0]), h_over_dx=1.3, alpha=alpha,
-                    delta=0.0, cfl=cfl, shifting=False, coordinates="axisymmetric",
-                    corrected_force=corrected, viscosity_form=viscosity_form, beta=1.0)
-    solver = SPHSolver(state, mats, cfg)
+    """The axial pulse of ``test_axisymmetric`` at 1 % amplitude (every force a pair or hoop
+    term), AV on so that the viscous pairs are part of the check, run to c0 t = 0.15.
+    Returns the diagnostics before and after."""
+    solver, c0 = axial_pulse_solver(PULSE_CELLS, PULSE_AMPLITUDE, alpha=alpha, beta=1.0,
+                                    delta=0.0, cfl=cfl, corrected_force=corrected,
+                                    viscosity_form=viscosity_form)
     before = solver.diagnostics()
     _run_to(solver, 0.15 / c0)
     return before, solver.diagnostics()
 
 
 def _ring_pulse_acoustic_energy():
-    n = 30
-    dx = 1.0 / n
-    x = lattice([0.0, -1.0], [1.0, 1.0], dx)
-    R = np.hypot(x[:, 0], x[:, 1] - 0.2)
-    rho0, c0 = 1000.0, 50.0
-    drho = rho0 * 1e-2 * np.exp(-(R / 0.15) ** 2)
-    mass = axisymmetric.ring_mass(x, rho0 + drho, dx * dx)
-    return float(np.sum(mass * (c0 * c0 * drho) ** 2 / (2.0 * rho0 ** 2 * c0 ** 2)))
+    """sum m p'^2 / (2 rho0^2 c0^2) of the initial pulse (linear acoustics)."""
+    solver, c0 = axial_pulse_solver(PULSE_CELLS, PULSE_AMPLITUDE)
+    s = solver.state
+    drho = s.density - PULSE_RHO0
+    return float(np.sum(s.mass * (c0 * c0 * drho) ** 2 / (2.0 * PULSE_RHO0 ** 2 * c0 ** 2)))
 
 
 @pytest.mark.parametrize("viscosity_form", ["monaghan", "bulk"])
