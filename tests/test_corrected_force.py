@@ -122,7 +122,8 @@ def test_corrected_force_conserves_momentum_in_a_periodic_box(dim, cells):
                        mass=rho * dx ** dim, smoothing_length=1.3 * dx)
     mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
                      reference_sound_speed=np.array([c0]), names=["water"])
-    cfg = SPHConfig(dim=dim, domain_lo=np.zeros(3), domain_hi=np.array([1.0] * dim + [0.0] * (3 - dim)),
+    hi = np.array([1.0] * dim + [0.0] * (3 - dim))
+    cfg = SPHConfig(dim=dim, domain_lo=np.zeros(3), domain_hi=hi,
                     h_over_dx=1.3, alpha=0.5, delta=0.1, cfl=0.25, shifting=False,
                     periodic=(True,) * dim + (False,) * (3 - dim), corrected_force=True)
     solver = SPHSolver(state, mats, cfg)

@@ -325,39 +325,15 @@ class SPHSolver:
         beta_pairs = cfg.beta * cfg.viscosity_scale
         bulk_mu = None
         if cfg.viscosity_form == "bulk":
-            # bulk artificial viscosity on the corrected divergence (module docstring):
-            # q_i = rho_i (beta (h_i div_i)^2 - alpha c_i h_i div_i) where div_i < 0
-            div = np.empty(nf)
-            operators.corrected_divergence(targets, fo, neighbours, X, volume, H, dim,
-                                           correction, V3, div)
-            if cfg.axisymmetric:
-                div += v3[fl, 0] / np.maximum(x3[fl, 0], cfg.axis_floor * h[fl])
-            hd = h[fl] * np.minimum(div, 0.0)
-            q = rho[fl] * (cfg.beta * hd * hd - cfg.alpha * c[fl] * hd)
+            q, bulk_mu = self._bulk_viscous_pressure(targets, fo, neighbours, X, V3, volume,
+                                                     H, correction, x3, v3, rho, c, h)
             q_all = np.zeros(n)
             q_all[fl] = q
             P = P + extend(q_all)
             alpha_pairs = beta_pairs = 0.0
-            bulk_mu = -hd
         if cfg.corrected_force:
-            # L of every source: fluid particles their own, images their source's reflected
-            # (S L S, S = diag(sign)); a wall ghost the L interpolated at its mirror point,
-            # reflected across the wall, so that a uniform pressure is balanced at walls
-            full = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
-            full[fl] = correction
-            img = full[src] * sign3[:, :, None] * sign3[:, None, :]
-            if gh.size:
-                l_ext = np.concatenate([full, img]).reshape(-1, 9)
-                l_gh = np.empty((gh.size, 9))
-                mls_interpolate(go, gn, mirror3, h[gh], X, volume, H, dim, kind == FLUID,
-                                l_ext, l_gh)
-                flip3 = np.ones((gh.size, 3))
-                flip3[:, :dim] = self.flip[gh]
-                l_gh = l_gh.reshape(-1, 3, 3) * flip3[:, :, None] * flip3[:, None, :]
-                ok = np.all(np.isfinite(l_gh), axis=(1, 2))
-                full[gh[ok]] = l_gh[ok]
-                img = full[src] * sign3[:, :, None] * sign3[:, None, :]
-            source_correction = np.concatenate([full, img])
+            source_correction = self._source_corrections(correction, src, sign3, go, gn,
+                                                         mirror3, h, X, volume, H, kind)
         else:
             source_correction = np.zeros((1, 3, 3))
         fluid_rates(targets, fo, neighbours, X, V3, RHO, visc_mass, volume, P, C, H, material,
@@ -380,6 +356,48 @@ class SPHSolver:
         if want_shift:
             rates.update(indicator=indicator, grad_indicator=grad_lam, shift_sum=shift_sum)
         return rates
+
+    def _bulk_viscous_pressure(self, targets, offsets, neighbours, X, V3, volume, H,
+                               correction, x3, v3, rho, c, h):
+        """Bulk artificial viscosity of the fluid particles (module docstring):
+        q_i = rho_i (beta (h_i D_i)^2 - alpha c_i h_i D_i) where D_i < 0, with D_i the
+        corrected divergence (plus u_r/r in (r, z)); returns q and mu_i = h_i |D_i| of
+        compressing particles for the time step."""
+        cfg = self.config
+        fl = self.fluid
+        div = np.empty(fl.size)
+        operators.corrected_divergence(targets, offsets, neighbours, X, volume, H, self.dim,
+                                       correction, V3, div)
+        if cfg.axisymmetric:
+            div += v3[fl, 0] / np.maximum(x3[fl, 0], cfg.axis_floor * h[fl])
+        hd = h[fl] * np.minimum(div, 0.0)
+        return rho[fl] * (cfg.beta * hd * hd - cfg.alpha * c[fl] * hd), -hd
+
+    def _source_corrections(self, correction, src, sign3, ghost_offsets, ghost_neighbours,
+                            mirror3, h, X, volume, H, kind):
+        """Renormalisation matrix L of every source of the pair loop: fluid particles their
+        own; a wall ghost the L interpolated at its mirror point and reflected across the
+        wall, so that a uniform pressure is balanced at walls; images their source's
+        reflected S L S (S = diag(sign))."""
+        gh = self.ghosts
+        full = np.broadcast_to(np.eye(3), (self.state.n, 3, 3)).copy()
+        full[self.fluid] = correction
+
+        def reflect(a, signs):
+            return a * signs[:, :, None] * signs[:, None, :]
+
+        if gh.size:
+            # the ghosts' own entries are excluded from the interpolation (fluid sources)
+            sources = np.concatenate([full, reflect(full[src], sign3)]).reshape(-1, 9)
+            l_gh = np.empty((gh.size, 9))
+            mls_interpolate(ghost_offsets, ghost_neighbours, mirror3, h[gh], X, volume, H,
+                            self.dim, kind == FLUID, sources, l_gh)
+            flip3 = np.ones((gh.size, 3))
+            flip3[:, :self.dim] = self.flip[gh]
+            l_gh = reflect(l_gh.reshape(-1, 3, 3), flip3)
+            ok = np.all(np.isfinite(l_gh), axis=(1, 2))
+            full[gh[ok]] = l_gh[ok]
+        return np.concatenate([full, reflect(full[src], sign3)])
 
     def _weights(self, mass, density, positions):
         """SPH weights of real particles: m/rho, or the meridian areas m/(2 pi r rho)
