@@ -15,7 +15,14 @@ interrupted one resumes from its last checkpoint):
 For each gauge distance R/r0 (7 and 9): peak overpressure, arrival time, decay constant
 theta and impulse to 5 theta (``io.shock_metrics``, Cole's definitions), each SPH value
 the mean over the gauge directions (axisym: axis, r-axis, 45 degrees; 3D: x, y, z and the
-diagonal), with the differences in percent.  The checks and their tolerances
+diagonal), with the differences in percent.  The impulse check compares like with like:
+every record integrated for the same 5 theta_1D (the 1D reference's) after its own arrival
+(``impulse_common_pa_s``).  Each record's own 5 theta window is reported beside it, but
+theta is read from the peak sample, and a captured front whose peak sample comes ~2 us
+after its half-peak arrival (SPH at 1 mm, against 0.2 us in the reference) reads a theta
+10 % short while its pressure tracks the reference's within a few percent from 6 to
+100 us after the arrival (validation/undex_shock/RESULTS.md): the own windows then
+integrate over different durations.  The checks and their tolerances
 (``TOLERANCES``) are the issue's acceptance figures; the command exits 0 when all hold,
 1 otherwise, naming each failure.
 """
@@ -37,7 +44,7 @@ from .reference.spherical1d import run_reference
 
 CHARGE_MASS = 0.04
 STANDOFFS = (7.0, 9.0)
-METRICS = ("peak_pa", "arrival_s", "theta_s", "impulse_pa_s")
+METRICS = ("peak_pa", "arrival_s", "theta_s", "impulse_pa_s", "impulse_common_pa_s")
 
 
 @dataclass(frozen=True)
@@ -92,16 +99,22 @@ def _sph_run(name, case_name, overrides, out, quiet):
     return summary, times, table
 
 
-def _directional(summary, standoff):
-    """Mean of each metric over the gauges at ``standoff`` and the spread of the peaks."""
-    gauges = [g for key, g in summary["gauges"].items() if key.endswith(f"_{standoff:g}r0")]
+def _directional(summary, times, table, standoff, window):
+    """Mean of each metric over the gauges at ``standoff`` and the spread of the peaks;
+    ``impulse_common_pa_s`` integrates each record for ``window`` [s] after its arrival."""
+    keys = [key for key in summary["gauges"] if key.endswith(f"_{standoff:g}r0")]
+    gauges = [dict(summary["gauges"][key]) for key in keys]
+    for key, g in zip(keys, gauges):
+        # no window where the reference record never decays to peak/e (a short t_end)
+        g["impulse_common_pa_s"] = (shock_metrics(times, table[f"{key}_pressure_pa"],
+                                                  window_s=window)["impulse_pa_s"]
+                                    if np.isfinite(window) else float("nan"))
     out = {m: float(np.mean([g[m] for g in gauges])) for m in METRICS}
     peaks = np.array([g["peak_pa"] for g in gauges])
     out["peak_spread"] = float((peaks.max() - peaks.min()) / peaks.mean())
     out["window_complete"] = bool(all(g["window_complete"] for g in gauges))
     out["directions"] = {key.split("_")[0]: {m: g[m] for m in METRICS}
-                         for key, g in summary["gauges"].items()
-                         if key.endswith(f"_{standoff:g}r0")}
+                         for key, g in zip(keys, gauges)}
     return out
 
 
@@ -128,15 +141,20 @@ def _reference(mode, out):
     return times, pressures, wall, cells
 
 
-def _zamyshlyaev(standoff, arrival):
+def _zamyshlyaev(standoff, arrival, window):
     r0 = charge_radius(CHARGE_MASS, TNT_DENSITY)
     distance = standoff * r0
     theta = float(zamyshlyaev_time_constant(CHARGE_MASS, distance))
     t = np.linspace(0.0, 5.0 * theta, 4001)
     history = zamyshlyaev_pressure_history(t, CHARGE_MASS, distance)
+    t_common = np.linspace(0.0, window if np.isfinite(window) else 0.0, 4001)
+    common = zamyshlyaev_pressure_history(t_common, CHARGE_MASS, distance)
     return {"peak_pa": float(zamyshlyaev_peak_pressure(CHARGE_MASS, distance)),
             "arrival_s": None, "theta_s": theta,
-            "impulse_pa_s": float(np.trapezoid(history, t)), "history": (t + arrival, history)}
+            "impulse_pa_s": float(np.trapezoid(history, t)),
+            "impulse_common_pa_s": (float(np.trapezoid(common, t_common))
+                                    if np.isfinite(window) else float("nan")),
+            "history": (t + arrival, history)}
 
 
 def _difference(a, b):
@@ -151,10 +169,11 @@ def _checks(gauges, cost):
         k = g["r_over_r0"]
         axi, matching, s3, ref = g["axisym"], g["axisym_matching"], g["sph3d"], g["reference_1d"]
         for metric, key in (("peak_pa", "peak"), ("arrival_s", "arrival"),
-                            ("impulse_pa_s", "impulse")):
+                            ("impulse_common_pa_s", "impulse")):
             d = _difference(axi[metric], ref[metric])
             t = tol[f"axisym_vs_reference_{key}"]
-            out.append((f"{k:g} r0: axisym {key} vs 1D reference", d, t, abs(d) <= t))
+            label = "impulse (5 theta_1D after arrival)" if key == "impulse" else key
+            out.append((f"{k:g} r0: axisym {label} vs 1D reference", d, t, abs(d) <= t))
         for metric, key in (("peak_pa", "peak"), ("arrival_s", "arrival")):
             d = _difference(matching[metric], s3[metric])
             t = tol[f"axisym_vs_sph3d_{key}"]
@@ -192,12 +211,14 @@ def validate(mode_name="quick", out="runs/validate", quiet=True, log=print):
     histories = {}
     for i, k in enumerate(STANDOFFS):
         ref = shock_metrics(t1, p1[i])
-        entry = {"r_over_r0": k}
+        window = 5.0 * ref["theta_s"]
+        ref["impulse_common_pa_s"] = ref["impulse_pa_s"]
+        entry = {"r_over_r0": k, "common_window_s": window}
         for name, (summary, times, table) in runs.items():
-            entry[name] = _directional(summary, k)
+            entry[name] = _directional(summary, times, table, k, window)
         entry["reference_1d"] = {m: ref[m] for m in METRICS}
         entry["reference_1d"]["window_complete"] = bool(ref["window_complete"])
-        zam = _zamyshlyaev(k, ref["arrival_s"])
+        zam = _zamyshlyaev(k, ref["arrival_s"], window)
         histories[k] = {"zamyshlyaev": zam.pop("history"), "reference_1d": (t1, p1[i] - 1e5)}
         entry["zamyshlyaev"] = zam
         entry["differences"] = {
@@ -206,7 +227,8 @@ def validate(mode_name="quick", out="runs/validate", quiet=True, log=print):
         entry["differences"]["axisym_matching_vs_sph3d"] = {
             m: _difference(entry["axisym_matching"][m], entry["sph3d"][m]) for m in METRICS}
         entry["differences"]["reference_1d_vs_zamyshlyaev"] = {
-            m: _difference(ref[m], zam[m]) for m in ("peak_pa", "theta_s", "impulse_pa_s")}
+            m: _difference(ref[m], zam[m])
+            for m in ("peak_pa", "theta_s", "impulse_pa_s", "impulse_common_pa_s")}
         for name, (summary, times, table) in runs.items():
             key = next(g for g in summary["gauges"] if g.endswith(f"_{k:g}r0"))
             histories[k][name] = (times, table[f"{key}_pressure_pa"] - 1e5)
@@ -238,7 +260,8 @@ def format_table(report):
                ("sph3d", f"3D {sp['sph3d'] * 1e3:g}mm"), ("reference_1d", "1D ref"),
                ("zamyshlyaev", "Zamyshlyaev"))
     scale = {"peak_pa": (1e-6, "peak [MPa]"), "arrival_s": (1e6, "arrival [us]"),
-             "theta_s": (1e6, "theta [us]"), "impulse_pa_s": (1.0, "impulse [Pa s]")}
+             "theta_s": (1e6, "theta [us]"), "impulse_pa_s": (1.0, "impulse [Pa s]"),
+             "impulse_common_pa_s": (1.0, "impulse* [Pa s]")}
     lines = [f"hybrid-uwx validate --{report['mode']}: 0.04 kg TNT, free field"]
     for g in report["gauges"]:
         lines.append("")
@@ -260,6 +283,9 @@ def format_table(report):
         lines.append("peak spread".ljust(16) + "".join(
             (f"{g[key]['peak_spread'] * 100:.1f}%" if "peak_spread" in g[key] else "-").rjust(14)
             for key, _ in columns))
+    lines.append("")
+    lines.append("impulse: to 5 theta of each record; impulse*: every record for the same "
+                 "5 theta_1D after its own arrival")
     lines.append("")
     lines.append("checks:")
     for c in report["checks"]:

@@ -74,3 +74,17 @@ def test_short_record_flags_incomplete_window_and_no_decay_gives_nan():
     assert metrics["window_end_s"] == pytest.approx(t[-1])
     rising = shock_metrics(t, AMBIENT + 1e6 * t / t[-1], p_ambient=AMBIENT)
     assert np.isnan(rising["theta_s"]) and np.isnan(rising["impulse_pa_s"])
+
+
+@pytest.mark.parametrize("window", [2.0 * THETA, 7.5 * THETA])
+def test_given_window_integrates_that_long_after_the_arrival(window):
+    """integral_0^W P exp(-t/theta) dt = P theta (1 - exp(-W/theta)), whatever theta reads."""
+    dt = 0.02e-6
+    t, p = exponential_record(dt)
+    metrics = shock_metrics(t, p, p_ambient=AMBIENT, window_s=window)
+    assert metrics["window_end_s"] == pytest.approx(metrics["arrival_s"] + window, abs=1e-15)
+    exact = PEAK * THETA * (1.0 - np.exp(-window / THETA))
+    assert metrics["impulse_pa_s"] == pytest.approx(exact, rel=2.0 * dt / THETA)
+    assert metrics["theta_s"] == pytest.approx(THETA, abs=dt**2 / THETA + 1e-15)
+    with pytest.raises(ValueError, match="window_s"):
+        shock_metrics(t, p, p_ambient=AMBIENT, window_s=0.0)

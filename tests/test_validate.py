@@ -39,6 +39,13 @@ def test_validate_reports_every_gauge_and_exits_by_its_checks(tmp_path, monkeypa
     times, table = read_gauges(tmp_path / "runs" / "axisym" / "gauges.csv")
     peaks = [shock_metrics(times, table[f"{d}_7r0_pressure_pa"])["peak_pa"] for d in "zrd"]
     assert report["gauges"][0]["axisym"]["peak_pa"] == pytest.approx(np.mean(peaks), rel=1e-9)
+    # the checked impulse: every record for the 1D reference's 5 theta after its own arrival
+    window = report["gauges"][0]["common_window_s"]
+    assert window == pytest.approx(5.0 * report["gauges"][0]["reference_1d"]["theta_s"])
+    common = [shock_metrics(times, table[f"{d}_7r0_pressure_pa"], window_s=window)["impulse_pa_s"]
+              for d in "zrd"]
+    assert report["gauges"][0]["axisym"]["impulse_common_pa_s"] == pytest.approx(
+        np.mean(common), rel=1e-9)
     assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == ["validate_7r0.png",
                                                                      "validate_9r0.png"]
 

@@ -18,6 +18,11 @@ All quantities refer to the overpressure q(t) = p(t) - p_ambient:
 
 Extra keys: ``peak_time_s`` and ``window_end_s``; ``window_complete`` is False when the
 record ends before arrival + 5 theta (the integrals then stop at the record's end).
+
+``window_s`` (optional) replaces the 5 theta of the window by a given duration, so that
+records of the same event are integrated over the same time after their own arrival (the
+comparison in ``hybrid-uwx validate``: theta, measured from the peak sample, moves with the
+rise time of a captured front, and with it the own 5 theta window).
 """
 import numpy as np
 
@@ -43,12 +48,13 @@ def _integrate_window(t, values, t_start, t_stop):
     return float(np.trapezoid(samples, times))
 
 
-def shock_metrics(t, p, p_ambient=AMBIENT_PRESSURE, rho0=1000.0, c0=1480.0):
+def shock_metrics(t, p, p_ambient=AMBIENT_PRESSURE, rho0=1000.0, c0=1480.0, window_s=None):
     """Peak, arrival, decay constant, impulse and energy flux density of a gauge record.
 
     Parameters: t [s] increasing sample times, p [Pa] absolute pressure samples,
     p_ambient [Pa] subtracted to get the overpressure, rho0 [kg/m^3] and c0 [m/s] the water
-    impedance for the energy flux.  See the module docstring for the definitions.
+    impedance for the energy flux, window_s [s] the integration window after the arrival
+    (None: 5 theta).  See the module docstring for the definitions.
     Returns a dict of floats (NaN where a quantity is undefined, e.g. no decay to peak/e).
     """
     t = np.asarray(t, dtype=np.float64)
@@ -73,13 +79,17 @@ def shock_metrics(t, p, p_ambient=AMBIENT_PRESSURE, rho0=1000.0, c0=1480.0):
 
     decayed = peak / np.e
     below = np.nonzero(q[i_peak:] <= decayed)[0]
-    if below.size == 0:
-        return result
-    i_decay = i_peak + int(below[0])
-    theta = _crossing_time(t, q, i_decay - 1, i_decay, decayed) - float(t[i_peak])
-    result["theta_s"] = theta
+    if below.size:
+        i_decay = i_peak + int(below[0])
+        result["theta_s"] = _crossing_time(t, q, i_decay - 1, i_decay, decayed) - float(t[i_peak])
+    if window_s is None:
+        if not below.size:
+            return result
+        window_s = 5.0 * result["theta_s"]
+    elif not window_s > 0.0:
+        raise ValueError("window_s must be > 0")
 
-    window_end = arrival + 5.0 * theta
+    window_end = arrival + window_s
     result["window_complete"] = bool(window_end <= t[-1])
     window_end = min(window_end, float(t[-1]))
     result["window_end_s"] = window_end
