@@ -28,7 +28,7 @@ def gradients(x, dx, field, h_over_dx=2.0, field_b=None):
     fb = field if field_b is None else field_b
     renormalised_gradients(targets, offsets, neighbours, x3, volume, h, dim,
                            np.zeros(n, dtype=np.int64), field, fb, True, correction,
-                           indicator, ga, gb)
+                           indicator, ga, gb, np.zeros((n, 3)), False, np.empty(n))
     return ga[:, :dim], gb[:, :dim], indicator, correction, (targets, offsets, neighbours,
                                                              x3, volume, h)
 
@@ -88,3 +88,32 @@ def test_corrected_gradient_converges_at_second_order_for_a_smooth_field(dim):
         errors.append(np.sqrt(np.mean((ga[interior, :2] - exact[interior]) ** 2)) / k)
     orders = np.log(np.array(errors[:-1]) / np.array(errors[1:])) / np.log(np.array(sizes[1:]) / np.array(sizes[:-1]))
     assert np.all(orders > 1.8), (errors, orders)
+
+
+def test_divergence_of_the_renormalisation_pass_matches_corrected_divergence():
+    """The divergence contracted in renormalised_gradients is the same sum as
+    corrected_divergence (to round-off) on jittered 3D particles, and exact for a linear
+    field (truncated supports at the faces included)."""
+    rng = np.random.default_rng(7)
+    x, dx = lattice(9, 3, 0.25, rng)
+    n = x.shape[0]
+    h = np.full(n, 1.3 * dx)
+    offsets, neighbours = find_neighbours(x, h, x, h)
+    volume = np.full(n, dx ** 3)
+    grad = np.array([[0.3, -1.2, 0.5], [2.0, 0.1, -0.7], [0.4, 0.9, 1.1]])
+    targets = np.arange(n)
+    correction = np.empty((n, 3, 3))
+    scratch = (np.empty(n), np.empty((n, 3)), np.empty((n, 3)))
+    material = np.zeros(n, dtype=np.int64)
+    field = np.zeros(n)
+    for u, exact in ((x @ grad.T + rng.normal(0.0, 0.05, (n, 3)), None),
+                     (x @ grad.T, np.trace(grad))):
+        div = np.empty(n)
+        renormalised_gradients(targets, offsets, neighbours, x, volume, h, 3, material,
+                               field, field, False, correction, *scratch, u, True, div)
+        reference = np.empty(n)
+        corrected_divergence(targets, offsets, neighbours, x, volume, h, 3, correction, u,
+                             reference)
+        np.testing.assert_allclose(div, reference, rtol=1e-10, atol=1e-10 * np.abs(reference).max())
+        if exact is not None:
+            np.testing.assert_allclose(div, exact, rtol=1e-9)

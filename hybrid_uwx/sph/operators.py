@@ -89,19 +89,25 @@ def pair_gradient(x, i, j, h, volume, dim):
 
 @njit(cache=True, parallel=True, fastmath={"contract", "arcp"})
 def renormalised_gradients(targets, offsets, neighbours, x, volume, h, dim, material,
-                           field_a, field_b, want_b, correction, indicator, grad_a, grad_b):
+                           field_a, field_b, want_b, correction, indicator, grad_a, grad_b,
+                           vector, want_div, divergence):
     """One pair pass giving, for each target i: L_i into ``correction`` (nt, 3, 3), the
     free-surface indicator lambda_i into ``indicator`` (nt,), and the corrected gradients
     <grad f>_i = L_i sum_j (f_j - f_i) grad_i W_ij V_j of ``field_a`` (over neighbours of
     i's own material only, as the delta-SPH density gradient needs) into ``grad_a`` and,
-    when ``want_b``, of ``field_b`` (all neighbours) into ``grad_b`` (nt, 3).
+    when ``want_b``, of ``field_b`` (all neighbours) into ``grad_b`` (nt, 3); when
+    ``want_div``, the corrected divergence of ``vector`` (N, 3) over all neighbours,
+    sum_j (u_j - u_i) . L_i grad_i W_ij V_j (``corrected_divergence``), into
+    ``divergence`` (nt,).
 
-    L_i multiplies the finished sums, so the matrix and the gradient sums share the pass.
+    L_i multiplies the finished sums, so the matrix and the gradient sums share the pass
+    (the divergence as the contraction of L_i with sum_j (u_j - u_i) (x) grad_i W_ij V_j).
     """
     for t in prange(targets.shape[0]):
         i = targets[t]
         m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
         sa0 = sa1 = sa2 = sb0 = sb1 = sb2 = 0.0
+        u00 = u01 = u02 = u10 = u11 = u12 = u20 = u21 = u22 = 0.0
         mi = material[i]
         fai = field_a[i]
         fbi = field_b[i]
@@ -133,6 +139,19 @@ def renormalised_gradients(targets, offsets, neighbours, x, volume, h, dim, mate
                 sb0 += db * g0
                 sb1 += db * g1
                 sb2 += db * g2
+            if want_div:
+                du0 = vector[j, 0] - vector[i, 0]
+                du1 = vector[j, 1] - vector[i, 1]
+                du2 = vector[j, 2] - vector[i, 2]
+                u00 += du0 * g0
+                u01 += du0 * g1
+                u02 += du0 * g2
+                u10 += du1 * g0
+                u11 += du1 * g1
+                u12 += du1 * g2
+                u20 += du2 * g0
+                u21 += du2 * g1
+                u22 += du2 * g2
         if dim < 3:
             m22 = 1.0
         if dim < 2:
@@ -148,6 +167,11 @@ def renormalised_gradients(targets, offsets, neighbours, x, volume, h, dim, mate
         for a in range(3):
             grad_a[t, a] = l[a, 0] * sa0 + l[a, 1] * sa1 + l[a, 2] * sa2
             grad_b[t, a] = l[a, 0] * sb0 + l[a, 1] * sb1 + l[a, 2] * sb2
+        if want_div:
+            # sum_ab (u_j - u_i)_a L_ab grad_b = sum_ab L_ab U_ab
+            divergence[t] = (l[0, 0] * u00 + l[0, 1] * u01 + l[0, 2] * u02
+                             + l[1, 0] * u10 + l[1, 1] * u11 + l[1, 2] * u12
+                             + l[2, 0] * u20 + l[2, 1] * u21 + l[2, 2] * u22)
 
 
 @njit(cache=True, parallel=True)

@@ -23,8 +23,8 @@ speed, so that the step follows the fastest material (detonation products at 5-7
 Artificial viscosity (``viscosity_form``): "monaghan" (default), the pair term of
 ``equations``; or "bulk", a scalar viscous pressure added to the pressure of the pair sums,
       q_i = rho_i (beta (h_i D_i)^2 - alpha c_i h_i D_i)   where D_i < 0, else 0,
-with D_i the corrected velocity divergence (``operators.corrected_divergence``, plus
-u_r/r in (r, z)), the von Neumann-Richtmyer (1950) form with the linear term of Landshoff
+with D_i the corrected velocity divergence (as ``operators.corrected_divergence``, taken
+in the renormalisation pass of ``operators.renormalised_gradients``; plus u_r/r in (r, z)), the von Neumann-Richtmyer (1950) form with the linear term of Landshoff
 (1955), the bulk viscosity of Lagrangian hydrocodes.  Its continuum viscosity for a
 compression is alpha c h in every dimension and in (r, z) alike (no lattice or dimension
 factor: D_i is exact for linear flow), it acts on compression only (rigid motion and shear
@@ -308,9 +308,11 @@ class SPHSolver:
         g_f = np.empty((nf, 3))
         grad_lam = np.empty((nf, 3))
         LAM = extend(self._indicator)
+        bulk = cfg.viscosity_form == "bulk"
+        div = np.empty(nf)
         operators.renormalised_gradients(targets, fo, neighbours, X, volume, H, dim, material,
                                          RHO, LAM, want_shift, correction, indicator, g_f,
-                                         grad_lam)
+                                         grad_lam, V3, bulk, div)
         grad_rho = np.zeros((n, 3))
         grad_rho[fl] = g_f
         GRAD = extend(grad_rho, sign3)
@@ -324,9 +326,8 @@ class SPHSolver:
         alpha_pairs = cfg.alpha * cfg.viscosity_scale
         beta_pairs = cfg.beta * cfg.viscosity_scale
         bulk_mu = None
-        if cfg.viscosity_form == "bulk":
-            q, bulk_mu = self._bulk_viscous_pressure(targets, fo, neighbours, X, V3, volume,
-                                                     H, correction, x3, v3, rho, c, h)
+        if bulk:
+            q, bulk_mu = self._bulk_viscous_pressure(div, x3, v3, rho, c, h)
             q_all = np.zeros(n)
             q_all[fl] = q
             P = P + extend(q_all)
@@ -357,17 +358,13 @@ class SPHSolver:
             rates.update(indicator=indicator, grad_indicator=grad_lam, shift_sum=shift_sum)
         return rates
 
-    def _bulk_viscous_pressure(self, targets, offsets, neighbours, X, V3, volume, H,
-                               correction, x3, v3, rho, c, h):
+    def _bulk_viscous_pressure(self, div, x3, v3, rho, c, h):
         """Bulk artificial viscosity of the fluid particles (module docstring):
         q_i = rho_i (beta (h_i D_i)^2 - alpha c_i h_i D_i) where D_i < 0, with D_i the
-        corrected divergence (plus u_r/r in (r, z)); returns q and mu_i = h_i |D_i| of
-        compressing particles for the time step."""
+        corrected divergence ``div`` of the renormalisation pass (plus u_r/r in (r, z));
+        returns q and mu_i = h_i |D_i| of compressing particles for the time step."""
         cfg = self.config
         fl = self.fluid
-        div = np.empty(fl.size)
-        operators.corrected_divergence(targets, offsets, neighbours, X, volume, H, self.dim,
-                                       correction, V3, div)
         if cfg.axisymmetric:
             div += v3[fl, 0] / np.maximum(x3[fl, 0], cfg.axis_floor * h[fl])
         hd = h[fl] * np.minimum(div, 0.0)
