@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
+from hybrid_uwx.sph.adaptive_search import find_neighbours_adaptive
 from hybrid_uwx.sph.neighbours import build_images, find_neighbours, spatial_order
 
 
@@ -47,6 +48,32 @@ def test_cell_list_gives_exactly_the_brute_force_pairs(dim, kind, variable_h):
         found = neighbours[offsets[q]:offsets[q + 1]]
         assert len(found) == len(set(found.tolist()))
         assert set(found.tolist()) == expected[q]
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("kind", ["random", "clustered", "lattice"])
+def test_adaptive_search_gives_the_brute_force_pairs_with_a_few_large_h(dim, kind):
+    """Cells sized for the typical h, a 5 % minority (the expanding products) with h up to
+    6x larger, queries distinct from the sources; repeated searches share one scratch
+    buffer, so the second, larger one must not see the first's leftovers."""
+    rng = np.random.default_rng(11)
+    x = point_sets(kind, dim, rng)
+    spacing = len(x) ** (-1.0 / dim)
+    h = np.full(len(x), 1.3 * spacing)
+    big = rng.random(len(x)) < 0.05
+    h[big] *= 1.0 + 5.0 * rng.random(big.sum())
+    queries = x[::3] + 0.1 * spacing * rng.standard_normal((len(x[::3]), dim))
+    qh = h[::3]
+    def pad(a):   # the adaptive search takes 3-column positions (the solver pads them)
+        return np.hstack([a, np.zeros((len(a), 3 - dim))])
+
+    for qx, hq in ((queries[:200], qh[:200]), (queries, qh)):
+        offsets, neighbours = find_neighbours_adaptive(pad(qx), hq, pad(x), h)
+        expected = brute_force_pairs(qx, hq, x, h)
+        for q in range(len(qx)):
+            found = neighbours[offsets[q]:offsets[q + 1]]
+            assert len(found) == len(set(found.tolist()))
+            assert set(found.tolist()) == expected[q]
 
 
 def test_query_points_outside_the_sources_are_handled():

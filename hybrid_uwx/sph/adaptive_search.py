@@ -17,7 +17,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .neighbours import _compress, _gap as _box_gap, bin_particles, empty_lists, search_arrays
+from .neighbours import (_compress, _gap as _box_gap, bin_particles, empty_lists,
+                         search_arrays, search_buffer)
 
 
 @njit(cache=True)
@@ -34,10 +35,9 @@ def cell_max_h(sh, cell_start, order):
 
 
 @njit(cache=True, parallel=True)
-def _search(qx, qh, sx, sh, lo, c, shape, cell_start, order, hcell, hmax, cap):
+def _search(qx, qh, sx, sh, lo, c, shape, cell_start, order, hcell, hmax, cap, buffer):
     nq = qx.shape[0]
     counts = np.zeros(nq, dtype=np.int64)
-    buffer = np.empty(nq * cap, dtype=np.int64)
     for i in prange(nq):
         x0 = qx[i, 0]
         x1 = qx[i, 1]
@@ -94,7 +94,8 @@ def find_neighbours_adaptive(query_x, query_h, source_x, source_h):
     while True:
         cap = _capacity["cap"]
         counts, buffer = _search(query_x, query_h, source_x, source_h, lo, cell, shape,
-                                 cell_start, order, hcell, hmax, cap)
+                                 cell_start, order, hcell, hmax, cap,
+                                 search_buffer(query_x.shape[0] * cap))
         most = int(counts.max())
         if most <= cap:
             return _compress(counts, buffer, cap)

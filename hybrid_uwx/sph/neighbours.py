@@ -132,12 +132,11 @@ def _visit(i, qx, qh, sx, sh, lo, cell_size, shape, cell_start, order, out, star
 
 
 @njit(cache=True, parallel=True)
-def _search(qx, qh, sx, sh, lo, cell_size, shape, cell_start, order, cap, reach):
-    """One pass into a (nq, cap) buffer; returns (counts, buffer).  A query with more than
-    ``cap`` neighbours is reported by its count and the caller searches again."""
+def _search(qx, qh, sx, sh, lo, cell_size, shape, cell_start, order, cap, reach, buffer):
+    """One pass into ``buffer``, (nq, cap) flat; returns (counts, buffer).  A query with
+    more than ``cap`` neighbours is reported by its count and the caller searches again."""
     nq = qx.shape[0]
     counts = np.zeros(nq, dtype=np.int64)
-    buffer = np.empty(nq * cap, dtype=np.int64)
     sh_max = sh.max()
     for i in prange(nq):
         counts[i] = _visit(i, qx, qh, sx, sh, lo, cell_size, shape, cell_start, order,
@@ -160,6 +159,16 @@ def _compress(counts, buffer, cap):
 
 
 _capacity = {"cap": 64}
+_scratch = {"buffer": np.empty(0, dtype=np.int64)}
+
+
+def search_buffer(size):
+    """A flat int64 scratch array of at least ``size`` entries, kept between searches: a
+    fresh (nq, cap) buffer per search costs its page faults every time (about a fifth of
+    a 3D search of 1e5 particles)."""
+    if _scratch["buffer"].size < size:
+        _scratch["buffer"] = np.empty(int(size * 1.1) + 1, dtype=np.int64)
+    return _scratch["buffer"]
 
 
 def search_arrays(query_x, query_h, source_x, source_h):
@@ -193,7 +202,8 @@ def find_neighbours(query_x, query_h, source_x, source_h):
     while True:
         cap = _capacity["cap"]
         counts, buffer = _search(query_x, query_h, source_x, source_h, lo, cell_size, shape,
-                                 cell_start, order, cap, reach)
+                                 cell_start, order, cap, reach,
+                                 search_buffer(query_x.shape[0] * cap))
         most = int(counts.max())
         if most <= cap:
             return _compress(counts, buffer, cap)

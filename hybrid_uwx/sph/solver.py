@@ -67,6 +67,9 @@ from .kernels import SUPPORT
 from .neighbours import build_images, find_neighbours, spatial_order
 from .state import FLUID, WALL, ParticleState
 from .walls import mls_interpolate
+
+# relative widening of the supports in the pair lists kept for the second stage of a step
+PAIR_SKIN = 0.05
 from numba import njit, prange
 
 
@@ -174,6 +177,7 @@ class SPHSolver:
         self.time = 0.0
         self.step = 0
         self._stage1 = None
+        self._pairs = None
         # free-surface indicator of the last evaluation (1 = interior), per particle
         self._indicator = np.ones(n)
         self._gravity = np.zeros(3)
@@ -196,6 +200,7 @@ class SPHSolver:
         self.fluid = np.flatnonzero(self.state.kind == FLUID)
         self.ghosts = np.flatnonzero(self.state.kind == WALL)
         self._stage1 = None
+        self._pairs = None
 
     def get_state(self):
         out = {"state/" + k: v for k, v in self.state.arrays().items()}
@@ -215,10 +220,53 @@ class SPHSolver:
         self.fluid = np.flatnonzero(self.state.kind == FLUID)
         self.ghosts = np.flatnonzero(self.state.kind == WALL)
         self._stage1 = None
+        self._pairs = None
 
     # ------------------------------------------------------------------ evaluation
-    def _evaluate(self, x, v, rho, e, h, want_shift=False):
-        """Rates for the fluid particles at the real-particle fields (x, v, rho, e, h)."""
+    def _pair_lists(self, x, h, reuse):
+        """Images (source index, sign, positions) and the neighbour lists of the fluid
+        particles and the ghosts' mirror points among particles and images.
+
+        The first evaluation of a step searches with every support widened by the skin
+        (1 + PAIR_SKIN) and keeps the lists; the step's second evaluation (``reuse``)
+        takes them again, with the images moved with their sources, when no pair can have
+        come into reach since: twice the largest displacement plus the largest growth of
+        h stays under the skin of the smallest support.  Pairs beyond the support carry
+        zero kernel weight in every pair loop, so the lists only have to hold all pairs."""
+        cfg = self.config
+        dim = self.dim
+        kept = self._pairs
+        if reuse and kept is not None:
+            x0, h0, src, img_sign, img_shift, offsets, neighbours = kept
+            moved = np.sqrt(np.max(np.sum((x - x0) ** 2, axis=1))) if x.size else 0.0
+            grown = float(np.max(h - h0)) if h.size else 0.0
+            if 2.0 * moved + 2.0 * max(grown, 0.0) < PAIR_SKIN * 2.0 * float(h0.min()):
+                return src, img_sign, x[src] * img_sign + img_shift, offsets, neighbours
+        widened = h * (1.0 + PAIR_SKIN)
+        has_images = any(cfg.periodic[:dim]) or any(cfg.mirror_lo[:dim]) \
+            or any(cfg.mirror_hi[:dim])
+        if has_images:
+            src, img_pos, img_sign = build_images(
+                x, cfg.domain_lo[:dim], cfg.domain_hi[:dim], cfg.periodic[:dim],
+                cfg.mirror_lo[:dim], cfg.mirror_hi[:dim], SUPPORT * widened.max())
+        else:
+            src = np.zeros(0, dtype=np.int64)
+            img_pos = np.zeros((0, dim))
+            img_sign = np.ones((0, dim))
+        fl = self.fluid
+        gh = self.ghosts
+        X = np.concatenate([_pad3(x), _pad3(img_pos)])
+        H = np.concatenate([widened, widened[src]])
+        queries = np.concatenate([_pad3(x)[fl], _pad3(self.mirror[gh])])
+        qh = np.concatenate([widened[fl], widened[gh]])
+        offsets, neighbours = self._search(queries, qh, X, H)
+        self._pairs = (x.copy(), h.copy(), src, img_sign, img_pos - x[src] * img_sign,
+                       offsets, neighbours)
+        return src, img_sign, img_pos, offsets, neighbours
+
+    def _evaluate(self, x, v, rho, e, h, want_shift=False, reuse=False):
+        """Rates for the fluid particles at the real-particle fields (x, v, rho, e, h);
+        ``reuse``: the pair lists of the step's first evaluation may serve."""
         cfg = self.config
         s = self.state
         dim = self.dim
@@ -233,17 +281,8 @@ class SPHSolver:
                            p_f := np.empty(fl.size), c_f := np.empty(fl.size))
         p[fl] = p_f
         c[fl] = c_f
-        # images
-        has_images = any(cfg.periodic[:dim]) or any(cfg.mirror_lo[:dim]) \
-            or any(cfg.mirror_hi[:dim])
-        if has_images:
-            src, img_pos, img_sign = build_images(
-                x, cfg.domain_lo[:dim], cfg.domain_hi[:dim], cfg.periodic[:dim],
-                cfg.mirror_lo[:dim], cfg.mirror_hi[:dim], SUPPORT * h.max())
-        else:
-            src = np.zeros(0, dtype=np.int64)
-            img_pos = np.zeros((0, dim))
-            img_sign = np.ones((0, dim))
+        # images and neighbour lists: fluid targets first, then ghost mirror points
+        src, img_sign, img_pos, offsets, neighbours = self._pair_lists(x, h, reuse)
         sign3 = np.ones((src.size, 3))
         sign3[:, :dim] = img_sign
         X = np.concatenate([x3, _pad3(img_pos)])
@@ -251,12 +290,8 @@ class SPHSolver:
         kind = np.concatenate([s.kind, s.kind[src]])
         material = np.concatenate([s.material, s.material[src]])
         mass = np.concatenate([s.mass, s.mass[src]])
-        # neighbour search: fluid targets first, then ghost mirror points
         gh = self.ghosts
         mirror3 = _pad3(self.mirror[gh])
-        queries = np.concatenate([x3[fl], mirror3])
-        qh = np.concatenate([h[fl], h[gh]])
-        offsets, neighbours = self._search(queries, qh, X, H)
         self.last_pair_count = int(offsets[-1])  # pairs of this evaluation (benchmarks)
         nf = fl.size
         fo = offsets[:nf + 1]
@@ -472,7 +507,7 @@ class SPHSolver:
         e[fl] += half * r1["de"]
         if self.config.variable_h:
             h[fl] = self._new_smoothing_length(h[fl], r1["dh"], half)
-        r2 = self._evaluate(x, v, rho, e, h, want_shift=self.config.shifting)
+        r2 = self._evaluate(x, v, rho, e, h, want_shift=self.config.shifting, reuse=True)
         new_v = s.velocity.copy()
         new_v[fl] = s.velocity[fl] + dt * r2["dv"]
         x[fl] += half * new_v[fl]

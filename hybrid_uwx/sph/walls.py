@@ -117,6 +117,8 @@ def mls_interpolate(offsets, neighbours, points, point_h, x, volume, h, dim, inc
             if not include[j]:
                 continue
             d0, d1, d2, w = _offset_weight(x, j, points, q, hq, h, volume, dim)
+            if w == 0.0:   # listed but out of reach (lists searched with a skin)
+                continue
             if linear:
                 weight = w * (b[0] + b[1] * d0 + b[2] * d1 + b[3] * d2)
             else:
