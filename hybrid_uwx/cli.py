@@ -77,7 +77,9 @@ def _cmd_validate(args):
     out = Path(args.out) if args.out else Path("runs") / f"validate-{mode}"
     from . import validate
     log = (lambda *a: None) if args.quiet else (lambda text: print(text, flush=True))
-    report = validate.validate(mode, out=out, quiet=True, log=log)
+    # each run shows its live status line (steps, simulated time, rate, time left) on a
+    # terminal and writes it to its run.log
+    report = validate.validate(mode, out=out, quiet=args.quiet, log=log)
     print(validate.format_table(report))
     if args.json:
         import json

@@ -63,8 +63,10 @@ class Mode:
     reference_dx: float = 1.0e-4
 
 
+# full: the 3D octant at the paper's 2 mm (0.70 M particles, about 50 min here on two
+# threads; it checkpoints every 5 min and a new call resumes it)
 MODES = {"quick": Mode(axisym_dx=0.002, sph3d_dx=0.006),
-         "full": Mode(axisym_dx=0.001, sph3d_dx=0.004)}
+         "full": Mode(axisym_dx=0.001, sph3d_dx=0.002)}
 
 # relative tolerances (fractions) of the acceptance; cost ratio: a lower bound
 TOLERANCES = {
