@@ -52,16 +52,18 @@ def test_cell_list_gives_exactly_the_brute_force_pairs(dim, kind, variable_h):
 
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("kind", ["random", "clustered", "lattice"])
-def test_adaptive_search_gives_the_brute_force_pairs_with_a_few_large_h(dim, kind):
+@pytest.mark.parametrize("spread", [1.5, 6.0])
+def test_adaptive_search_gives_the_brute_force_pairs_with_a_few_large_h(dim, kind, spread):
     """Cells sized for the typical h, a 5 % minority (the expanding products) with h up to
-    6x larger, queries distinct from the sources; repeated searches share one scratch
-    buffer, so the second, larger one must not see the first's leftovers."""
+    ``spread`` times larger (6: the two-level search over blocks of cells; 1.5: one level),
+    queries distinct from the sources; repeated searches share one scratch buffer, so the
+    second, larger one must not see the first's leftovers."""
     rng = np.random.default_rng(11)
     x = point_sets(kind, dim, rng)
     spacing = len(x) ** (-1.0 / dim)
     h = np.full(len(x), 1.3 * spacing)
     big = rng.random(len(x)) < 0.05
-    h[big] *= 1.0 + 5.0 * rng.random(big.sum())
+    h[big] *= 1.0 + (spread - 1.0) * rng.random(big.sum())
     queries = x[::3] + 0.1 * spacing * rng.standard_normal((len(x[::3]), dim))
     qh = h[::3]
     def pad(a):   # the adaptive search takes 3-column positions (the solver pads them)
