@@ -2,7 +2,10 @@
 
 One evaluation of the right-hand side (``_evaluate``):
   1. image particles for periodic axes and symmetry planes (``neighbours.build_images``);
-  2. one neighbour search for the fluid particles and the ghosts' mirror points;
+  2. one neighbour search for the fluid particles and the ghosts' mirror points (at the
+     step's first evaluation, with supports widened by ``PAIR_SKIN``; the second
+     evaluation takes those lists again while no pair can have come into reach,
+     ``_pair_lists``);
   3. equations of state for the fluid; wall ghosts take MLS-interpolated values;
   4. renormalisation matrices and the free-surface indicator (``operators``);
   5. renormalised density gradient and indicator gradient;
