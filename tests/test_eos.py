@@ -125,23 +125,6 @@ def test_cavitation_cut_off_clips_pressure_and_keeps_sound_speed_positive():
     assert np.isfinite(c) and c > 0.0
 
 
-def test_water_below_the_cut_off_takes_the_bulk_sound_speed():
-    """Strong expansion (mu = -0.885, beyond mu = -gamma0/a = -0.354 where gamma0 + a mu
-    changes sign): the law's c^2 = C^2 + a e + p k/rho^2 with p ~ -2e9 Pa and k < 0 gives
-    a sound speed of several km/s; below the cut-off the state is cavitated, and c is the
-    bulk C = 1480 m/s (with and without the combined pressure/sound-speed call)."""
-    from hybrid_uwx.eos import pressure_and_sound_speed
-    rho, e = 115.0, -7.8e5
-    kind, free = water_mie_gruneisen()
-    assert sound_speed(kind, free, rho, e) > 5000.0
-    kind, cut = water_mie_gruneisen(p_min=0.0)
-    assert sound_speed(kind, cut, rho, e) == 1480.0
-    assert pressure_and_sound_speed(kind, cut, rho, e) == (0.0, 1480.0)
-    # above the cut-off nothing changes
-    assert sound_speed(kind, cut, 1010.0, WATER_MG_E0) == sound_speed(kind, free, 1010.0,
-                                                                       WATER_MG_E0)
-
-
 def test_ideal_and_stiffened_gas_sound_speed_closed_forms():
     kind, params = air()
     rho, e = 1.2, 2.08e5

@@ -28,13 +28,7 @@ Sound speed is the isentropic derivative c^2 = dp/drho|_e + (p/rho^2) dp/de|_rho
 analytically.  It is evaluated with the *unclipped* pressure (the thermodynamic state), and
 for MIE_GRUNEISEN and JWL c^2 is floored at ``SOUND_SPEED_FLOOR**2`` so that it stays finite
 and positive in tension or extreme expansion (the floor only matters far outside the
-calibrated range: for water in mild tension c^2 = C^2 + a e + p (gamma0 + a mu) rho0/rho^2
-~ C^2).  Mie-Gruneisen water whose unclipped pressure lies below the cavitation cut-off
-takes the bulk speed C: the law's c there belongs to a state the cut-off has removed, and
-once gamma0 + a mu < 0 (mu < -gamma0/a, strong expansion) the term p k/rho^2 of a large
-negative p grows without bound (10.7 km/s at rho = 115 kg/m^3 on the axis above the
-products in the 1 mm undex-axisym run at 190 us, where six such particles set the time
-step 3.4 times below the water's).
+calibrated range: for water in tension c^2 = C^2 + a e + p (gamma0 + a mu) rho0/rho^2 ~ C^2).
 
 MIE_GRUNEISEN, JWL, STIFFENED_GAS and IDEAL_GAS are linear in e, p = p_cold(rho) +
 k(rho) e, so ``energy_from_pressure`` inverts them exactly; TAIT ignores e (returns 0).
@@ -192,18 +186,9 @@ def sound_speed(kind, params, rho, e):
     if kind == MIE_GRUNEISEN or kind == JWL:
         p_cold, dp_cold, k, dk = linear_energy_terms(kind, params, rho)
         p = p_cold + k * e
-        return _linear_energy_sound_speed(kind, params, rho, e, p, dp_cold, k, dk)
+        c2 = dp_cold + dk * e + p * k / (rho * rho)
+        return np.sqrt(max(c2, SOUND_SPEED_FLOOR * SOUND_SPEED_FLOOR))
     return np.nan
-
-
-@njit(cache=True)
-def _linear_energy_sound_speed(kind, params, rho, e, p, dp_cold, k, dk):
-    """c of MIE_GRUNEISEN and JWL from their terms at the unclipped pressure p; for
-    Mie-Gruneisen water below the cavitation cut-off, the bulk speed C."""
-    if kind == MIE_GRUNEISEN and p < params[P_MIN_SLOT]:
-        return params[1]
-    c2 = dp_cold + dk * e + p * k / (rho * rho)
-    return np.sqrt(max(c2, SOUND_SPEED_FLOOR * SOUND_SPEED_FLOOR))
 
 
 @njit(cache=True)
@@ -213,7 +198,8 @@ def pressure_and_sound_speed(kind, params, rho, e):
     if kind == MIE_GRUNEISEN or kind == JWL:
         p_cold, dp_cold, k, dk = linear_energy_terms(kind, params, rho)
         p = p_cold + k * e
-        c = _linear_energy_sound_speed(kind, params, rho, e, p, dp_cold, k, dk)
+        c2 = dp_cold + dk * e + p * k / (rho * rho)
+        c = np.sqrt(max(c2, SOUND_SPEED_FLOOR * SOUND_SPEED_FLOOR))
         return max(p, params[P_MIN_SLOT]), c
     return pressure(kind, params, rho, e), sound_speed(kind, params, rho, e)
 
