@@ -63,9 +63,10 @@ class Mode:
     reference_dx: float = 1.0e-4
 
 
-# full: the 3D octant at 3 mm (0.21 M particles, about 20 min here on two threads; the
-# paper's 2 mm, 0.70 M particles, measured at 5.2 s per step, would take about 2 h to
-# 190 us); its runs checkpoint every 5 min and a new call resumes them.
+# full: the 3D octant at 3 mm (0.21 M particles, 10 min here on two threads, the whole
+# mode 17 min; the paper's 2 mm, 0.70 M particles, projects to about 50 min to 190 us at
+# the 3 mm run's 7.1 us per particle-step); its runs checkpoint every 5 min and a new
+# call resumes them.
 # quick: the same 1 mm axisymmetric run as full (the acceptance spacing of the 1D
 # comparison), the like-for-like pair at 5 mm
 MODES = {"quick": Mode(axisym_dx=0.001, sph3d_dx=0.005),
