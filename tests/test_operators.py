@@ -114,6 +114,7 @@ def test_divergence_of_the_renormalisation_pass_matches_corrected_divergence():
         reference = np.empty(n)
         corrected_divergence(targets, offsets, neighbours, x, volume, h, 3, correction, u,
                              reference)
-        np.testing.assert_allclose(div, reference, rtol=1e-10, atol=1e-10 * np.abs(reference).max())
+        np.testing.assert_allclose(div, reference, rtol=1e-10,
+                                   atol=1e-10 * np.abs(reference).max())
         if exact is not None:
             np.testing.assert_allclose(div, exact, rtol=1e-9)

@@ -27,11 +27,12 @@ Artificial viscosity (``viscosity_form``): "monaghan" (default), the pair term o
 ``equations``; or "bulk", a scalar viscous pressure added to the pressure of the pair sums,
       q_i = rho_i (beta (h_i D_i)^2 - alpha c_i h_i D_i)   where D_i < 0, else 0,
 with D_i the corrected velocity divergence (as ``operators.corrected_divergence``, taken
-in the renormalisation pass of ``operators.renormalised_gradients``; plus u_r/r in (r, z)), the von Neumann-Richtmyer (1950) form with the linear term of Landshoff
-(1955), the bulk viscosity of Lagrangian hydrocodes.  Its continuum viscosity for a
-compression is alpha c h in every dimension and in (r, z) alike (no lattice or dimension
-factor: D_i is exact for linear flow), it acts on compression only (rigid motion and shear
-give D_i = 0), and it enters the momentum and energy sums exactly as the pressure does, so
+in the renormalisation pass of ``operators.renormalised_gradients``; plus u_r/r in
+(r, z)), the von Neumann-Richtmyer (1950) form with the linear term of Landshoff (1955),
+the bulk viscosity of Lagrangian hydrocodes.  Its continuum viscosity for a compression
+is alpha c h in every dimension and in (r, z) alike (no lattice or dimension factor: D_i
+is exact for linear flow), it acts on compression only (rigid motion and shear give
+D_i = 0), and it enters the momentum and energy sums exactly as the pressure does, so
 momentum and energy stay conserved; with the corrected force its heating is exactly
 -(q_i/rho_i) D_i >= 0 on every particle.  Wall ghosts carry q = 0.  The Monaghan term's
 compression viscosity is 3/(2(d + 2)) alpha c h, so bulk alpha = 0.3 matches Monaghan
@@ -70,10 +71,10 @@ from .kernels import SUPPORT
 from .neighbours import build_images, find_neighbours, spatial_order
 from .state import FLUID, WALL, ParticleState
 from .walls import mls_interpolate
+from numba import njit, prange
 
 # relative widening of the supports in the pair lists kept for the second stage of a step
 PAIR_SKIN = 0.05
-from numba import njit, prange
 
 
 @njit(cache=True, parallel=True)
