@@ -34,6 +34,40 @@ def cell_max_h(sh, cell_start, order):
     return out
 
 
+@njit(cache=True)
+def _scan_cells(x0, x1, x2, hq, lo, c, shape, cell_start, order, hcell, sx, sh,
+                cz0, cz1, cy0, cy1, cx0, cx1, buffer, start, cap, count):
+    """Append to ``buffer[start:start + cap]`` the sources j of the cells in the box
+    [cx0, cx1] x [cy0, cy1] x [cz0, cz1] with |x_q - x_j| < h_q + h_j, skipping every
+    cell farther than h_q + (its largest h); returns the updated count (which may pass
+    ``cap``: the caller then searches again with more room)."""
+    for cz in range(cz0, cz1 + 1):
+        gz = _box_gap(x2, lo[2], c, cz)
+        for cy in range(cy0, cy1 + 1):
+            gy = _box_gap(x1, lo[1], c, cy)
+            base = (cz * shape[1] + cy) * shape[0]
+            for cx in range(cx0, cx1 + 1):
+                k = base + cx
+                if cell_start[k] == cell_start[k + 1]:
+                    continue
+                # every source lies inside its cell's box (lo is the sources' minimum)
+                gx = _box_gap(x0, lo[0], c, cx)
+                limit = hq + hcell[k]
+                if gx * gx + gy * gy + gz * gz >= limit * limit:
+                    continue
+                for s in range(cell_start[k], cell_start[k + 1]):
+                    j = order[s]
+                    d0 = x0 - sx[j, 0]
+                    d1 = x1 - sx[j, 1]
+                    d2 = x2 - sx[j, 2]
+                    support = hq + sh[j]
+                    if d0 * d0 + d1 * d1 + d2 * d2 < support * support:
+                        if count < cap:
+                            buffer[start + count] = j
+                        count += 1
+    return count
+
+
 @njit(cache=True, parallel=True)
 def _search(qx, qh, sx, sh, lo, c, shape, cell_start, order, hcell, hmax, cap, buffer):
     nq = qx.shape[0]
@@ -47,32 +81,11 @@ def _search(qx, qh, sx, sh, lo, c, shape, cell_start, order, hcell, hmax, cap, b
         c0 = min(max(int(math.floor((x0 - lo[0]) / c)), 0), shape[0] - 1)
         c1 = min(max(int(math.floor((x1 - lo[1]) / c)), 0), shape[1] - 1)
         c2 = min(max(int(math.floor((x2 - lo[2]) / c)), 0), shape[2] - 1)
-        count = 0
-        for cz in range(max(c2 - reach, 0), min(c2 + reach, shape[2] - 1) + 1):
-            gz = _box_gap(x2, lo[2], c, cz)
-            for cy in range(max(c1 - reach, 0), min(c1 + reach, shape[1] - 1) + 1):
-                gy = _box_gap(x1, lo[1], c, cy)
-                base = (cz * shape[1] + cy) * shape[0]
-                for cx in range(max(c0 - reach, 0), min(c0 + reach, shape[0] - 1) + 1):
-                    k = base + cx
-                    if cell_start[k] == cell_start[k + 1]:
-                        continue
-                    # every source lies inside its cell's box (lo is the sources' minimum)
-                    gx = _box_gap(x0, lo[0], c, cx)
-                    limit = hq + hcell[k]
-                    if gx * gx + gy * gy + gz * gz >= limit * limit:
-                        continue
-                    for s in range(cell_start[k], cell_start[k + 1]):
-                        j = order[s]
-                        d0 = x0 - sx[j, 0]
-                        d1 = x1 - sx[j, 1]
-                        d2 = x2 - sx[j, 2]
-                        support = hq + sh[j]
-                        if d0 * d0 + d1 * d1 + d2 * d2 < support * support:
-                            if count < cap:
-                                buffer[i * cap + count] = j
-                            count += 1
-        counts[i] = count
+        counts[i] = _scan_cells(x0, x1, x2, hq, lo, c, shape, cell_start, order, hcell, sx, sh,
+                                max(c2 - reach, 0), min(c2 + reach, shape[2] - 1),
+                                max(c1 - reach, 0), min(c1 + reach, shape[1] - 1),
+                                max(c0 - reach, 0), min(c0 + reach, shape[0] - 1),
+                                buffer, i * cap, cap, 0)
     return counts, buffer
 
 
@@ -139,29 +152,9 @@ def _search_blocks(qx, qh, sx, sh, lo, c, shape, cell_start, order, hcell, block
                                            by * block + block - 1)
                     cx0, cx1 = _cell_range(x0, near, lo[0], c, shape[0], bx * block,
                                            bx * block + block - 1)
-                    for cz in range(cz0, cz1 + 1):
-                        gz = _box_gap(x2, lo[2], c, cz)
-                        for cy in range(cy0, cy1 + 1):
-                            gy = _box_gap(x1, lo[1], c, cy)
-                            base = (cz * shape[1] + cy) * shape[0]
-                            for cx in range(cx0, cx1 + 1):
-                                k = base + cx
-                                if cell_start[k] == cell_start[k + 1]:
-                                    continue
-                                gx = _box_gap(x0, lo[0], c, cx)
-                                limit = hq + hcell[k]
-                                if gx * gx + gy * gy + gz * gz >= limit * limit:
-                                    continue
-                                for s in range(cell_start[k], cell_start[k + 1]):
-                                    j = order[s]
-                                    d0 = x0 - sx[j, 0]
-                                    d1 = x1 - sx[j, 1]
-                                    d2 = x2 - sx[j, 2]
-                                    support = hq + sh[j]
-                                    if d0 * d0 + d1 * d1 + d2 * d2 < support * support:
-                                        if count < cap:
-                                            buffer[i * cap + count] = j
-                                        count += 1
+                    count = _scan_cells(x0, x1, x2, hq, lo, c, shape, cell_start, order,
+                                        hcell, sx, sh, cz0, cz1, cy0, cy1, cx0, cx1,
+                                        buffer, i * cap, cap, count)
         counts[i] = count
     return counts, buffer
 
