@@ -20,9 +20,9 @@ every record integrated for the same 5 theta_1D (the 1D reference's) after its o
 (``impulse_common_pa_s``).  Each record's own 5 theta window is reported beside it, but
 theta is read from the peak sample, and a captured front whose peak sample comes ~2 us
 after its half-peak arrival (SPH at 1 mm, against 0.2 us in the reference) reads a theta
-10 % short while its pressure tracks the reference's within a few percent from 6 to
-100 us after the arrival (validation/undex_shock/RESULTS.md): the own windows then
-integrate over different durations.  The checks and their tolerances
+10 % short, though it falls to peak/e as soon after its arrival as the reference does
+(validation/undex_shock/RESULTS.md): the own windows then integrate over different
+durations.  The checks and their tolerances
 (``TOLERANCES``) are the issue's acceptance figures; the command exits 0 when all hold,
 1 otherwise, naming each failure.
 """
@@ -64,9 +64,8 @@ class Mode:
 
 
 # full: the 3D octant at 3 mm (0.21 M particles, 10 min here on two threads, the whole
-# mode 17 min; the paper's 2 mm, 0.70 M particles, projects to about 50 min to 190 us at
-# the 3 mm run's 7.1 us per particle-step); its runs checkpoint every 5 min and a new
-# call resumes them.
+# mode 17 min; the paper's 2 mm, 0.70 M particles, took 40 min to 150 us, so about 50 min
+# to 190 us); its runs checkpoint every 5 min and a new call resumes them.
 # quick: the same 1 mm axisymmetric run as full (the acceptance spacing of the 1D
 # comparison), the like-for-like pair at 5 mm
 MODES = {"quick": Mode(axisym_dx=0.001, sph3d_dx=0.005),
