@@ -17,9 +17,11 @@ def _run_to(solver, t_end):
         solver.advance(min(solver.stable_dt(), t_end - solver.time))
 
 
-@pytest.mark.parametrize("corrected,viscosity_form",
-                         [(False, "monaghan"), (True, "monaghan"), (True, "bulk")])
-def test_uniform_water_at_rest_stays_at_rest_next_to_the_axis(corrected, viscosity_form):
+@pytest.mark.parametrize("corrected,viscosity_form,h_over_dx",
+                         [(False, "monaghan", 1.3), (True, "monaghan", 1.3), (True, "bulk", 1.3),
+                          (True, "bulk", 1.0)])
+def test_uniform_water_at_rest_stays_at_rest_next_to_the_axis(corrected, viscosity_form,
+                                                              h_over_dx):
     """Mie-Gruneisen water at 1e5 Pa in a (r, z) box: axis images, symmetry plane z = 0,
     ghost walls at r = R and z = Z; 1000 steps of the shock-case scheme (AV, delta-SPH,
     variable h, shifting).  Acceptance: p within 0.1 % of ambient, |u| < 1e-6 c."""
@@ -30,17 +32,17 @@ def test_uniform_water_at_rest_stays_at_rest_next_to_the_axis(corrected, viscosi
     dx, size, layers = 1e-3, 0.02, 3
     x = lattice([0.0, 0.0], [size, size], dx)
     fluid = make_state(x, density=rho0, mass=axisymmetric.ring_mass(x, rho0, dx * dx),
-                       internal_energy=e0, smoothing_length=1.3 * dx)
+                       internal_energy=e0, smoothing_length=h_over_dx * dx)
     gpos, mirror, flip = box_wall_ghosts([0.0, 0.0], [size, size], dx, layers, [(0, 1), (1, 1)])
     ghosts = make_state(gpos, density=rho0, mass=axisymmetric.ring_mass(gpos, rho0, dx * dx),
-                        internal_energy=e0, smoothing_length=1.3 * dx, kind=WALL)
+                        internal_energy=e0, smoothing_length=h_over_dx * dx, kind=WALL)
     state = ParticleState.concatenate([fluid, ghosts])
     mats = Materials(kinds=np.array([kind]), params=params[None, :],
                      reference_sound_speed=np.array([c0]), names=["water"],
                      ambient_density=np.array([rho0]), ambient_energy=np.array([e0]))
     hi = size + layers * dx
     cfg = SPHConfig(dim=2, domain_lo=np.zeros(3), domain_hi=np.array([hi, hi, 0.0]),
-                    h_over_dx=1.3, alpha=1.0, beta=2.0, delta=0.1, cfl=0.3, shifting=True,
+                    h_over_dx=h_over_dx, alpha=1.0, beta=2.0, delta=0.1, cfl=0.3, shifting=True,
                     mirror_lo=(True, True, False), variable_h=True,
                     coordinates="axisymmetric", corrected_force=corrected,
                     viscosity_form=viscosity_form)

@@ -1,6 +1,6 @@
 """Coarse 3D SPH UNDEX (dx = 5 mm, octant with symmetry planes) against the independent 1D
-spherical reference, in the default suite (measured 4 min 08 s on the 2 shared cores
-under a load average of 3-8 from other runs: over the 3 min goal).
+spherical reference, in the default suite (the run: 10.6 s for 17 172 particles on the
+2 idle cores, 2026-12-15; the issue's limit is 3 min).
 
 To fit the time, the water is the ball of diameter 0.32 m (the case's 'ball' domain, 17k
 particles) with a 15 mm sponge, and only the R/r0 = 7 gauges (x, y, z, diagonal) are
@@ -16,8 +16,8 @@ Bounds and where they come from:
 * the x, y, z gauges are equivalent under the lattice's symmetry (equal to round-off), and
   the diagonal gauge within the issue's 3 % (sphericity);
 * peak: the issue's 20 % at 4 mm and 15 % at 3 mm are one linear law, 5 % per mm of dx,
-  i.e. 25 % at 5 mm.  Measured: about -40 %, so that check is an expected failure
-  (strict: it will report when it starts to pass).
+  i.e. 25 % at 5 mm.  Measured with the case's h = 1.0 dx: -22.1 % (axes) and -20.6 %
+  (diagonal) against 198.3 MPa; at h = 1.3 dx it was -28.5 % (an expected failure then).
 """
 import json
 
@@ -31,7 +31,7 @@ from hybrid_uwx.reference.empirical import charge_radius
 from hybrid_uwx.reference.spherical1d import run_reference
 
 DX = 0.005
-H_OVER_DX = 1.3
+H_OVER_DX = load_case("undex-3d")["h_over_dx"]
 SHOCK_SPEED = 1700.0  # m/s near 7 r0 (physics.md 1.3)
 CHARGE_MASS = 0.04
 EXPLOSIVE_ENERGY_OCTANT = 0.125 * CHARGE_MASS * 7.0e9 / 1630.0  # J
@@ -78,9 +78,6 @@ def test_coarse_undex_3d_is_spherical(coarse_run):
     assert gauges["d_7r0"]["peak_pa"] == pytest.approx(axes[0], rel=0.03)
 
 
-@pytest.mark.xfail(strict=True, reason="measured SPH peak 28.5 % below the 1D reference "
-                   "at dx = 5 mm (141.8 against 198.3 MPa; 43.8 % with the Monaghan viscosity "
-                   "and the standard force); the bound is 25 %")
 def test_coarse_undex_3d_peak_within_the_resolution_bound_of_the_1d_reference(coarse_run,
                                                                               reference):
     bound = 0.05 * DX / 1e-3

@@ -25,7 +25,8 @@ from hybrid_uwx.io.shock_metrics import shock_metrics  # noqa: E402
 from hybrid_uwx.validate import MODES, STANDOFFS, _directional, _reference, _sph_run  # noqa: E402
 
 HERE = pathlib.Path(__file__).resolve().parent
-QUANTITIES = (("peak_pa", "peak"), ("arrival_s", "arrival"), ("impulse_pa_s", "impulse"))
+QUANTITIES = (("peak_pa", "peak"), ("arrival_s", "arrival"), ("impulse_pa_s", "impulse"),
+              ("impulse_common_pa_s", "impulse*"))
 
 
 def study(dxs, runs, alpha=None, beta=None):
@@ -43,8 +44,11 @@ def study(dxs, runs, alpha=None, beta=None):
                "wall_s": summary["wall_s"], "times": times, "table": table,
                "energy": summary["conservation"]["energy_rel_error"], "gauges": {}}
         for k in STANDOFFS:
-            d = _directional(summary, k)
-            d["errors"] = {m: d[m] / reference[k][m] - 1.0 for m, _ in QUANTITIES}
+            # impulse*: every record for 5 theta of the reference after its own arrival,
+            # against the reference's impulse over the same window (as in validate)
+            d = _directional(summary, times, table, k, 5.0 * reference[k]["theta_s"])
+            d["errors"] = {m: d[m] / reference[k][m.replace("_common", "")] - 1.0
+                           for m, _ in QUANTITIES}
             row["gauges"][k] = d
         rows.append(row)
     return (t1, p1, reference), rows
@@ -64,11 +68,13 @@ def report(ref, rows, suffix=""):
              "reference at 0.1 mm; spread = (max - min)/mean of the three peaks.  Energy change: "
              "total energy at the end relative to the start, which includes what the sponge "
              "takes out once the shock reaches it (about 140 us), so it is not a conservation "
-             "error.",
+             "error.  Impulse: over each record's own 5 theta; impulse*: every record over "
+             "the same 5 theta of the reference after its own arrival (the window of "
+             "`hybrid-uwx validate`).",
              "",
              "| dx [mm] | rings | steps | wall [s] | energy change | R/r0 | peak err | arrival err "
-             "| impulse err | peak spread |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| impulse err | impulse* err | peak spread |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         for k in STANDOFFS:
             g = r["gauges"][k]
@@ -76,7 +82,8 @@ def report(ref, rows, suffix=""):
             lines.append(f"| {r['dx'] * 1e3:g} | {r['particles']} | {r['steps']} | "
                          f"{r['wall_s']:.0f} | {r['energy']:.2e} | {k:g} | "
                          f"{e['peak_pa'] * 100:+.1f} % | {e['arrival_s'] * 100:+.2f} % | "
-                         f"{e['impulse_pa_s'] * 100:+.1f} % | {g['peak_spread'] * 100:.1f} % |")
+                         f"{e['impulse_pa_s'] * 100:+.1f} % | {e['impulse_common_pa_s'] * 100:+.1f} % | "
+                         f"{g['peak_spread'] * 100:.1f} % |")
     lines += ["", "Observed orders of |error| between successive spacings:", ""]
     for k in STANDOFFS:
         for metric, name in QUANTITIES:
