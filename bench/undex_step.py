@@ -7,9 +7,11 @@ Builds the case, takes 2 warm-up steps (numba compilation, first evaluation), th
 wall) and interactions/s (pairs in the neighbour lists x 2 evaluations per step / wall).
 The projection to t = 150 us at dx = 2 mm (full 0.5 m cube octant, 125^3 particles)
 takes the measured cost per particle-step and the number of steps 150 us / mean dt, with
-the mean dt of the dx = 5 mm run (0.50 us to 74 us; dt is proportional to h, so to dx)
-scaled by dx.  The machine is shared with other engineers' runs, so the figures are noisy
-(each is the best of the timed steps' mean over repeats).
+the mean dt of the measured dx = 2 mm run at the case's h = 1.0 dx (652 steps to 150 us,
+bench/UNDEX_RESULTS.md; dt is proportional to h, so to dx) scaled by dx.  The step cost at
+t = 0 is a lower bound of a whole run's: later the products' h grows and with it their
+neighbour count (the 2 mm run averaged 4.2 us per particle-step).  Each figure is the best
+of the timed steps' mean over repeats.
 """
 import argparse
 import time
@@ -19,7 +21,7 @@ import numpy as np
 
 from hybrid_uwx.io.case import load_case
 
-MEAN_DT_5MM = 0.50e-6  # s, measured: 147 steps to 73.6 us at dx = 5 mm (bench/UNDEX_RESULTS.md)
+MEAN_DT_2MM = 150e-6 / 652  # s, measured: 652 steps to 150 us at dx = 2 mm, h = 1.0 dx
 
 
 def measure(dx, size, steps, threads):
@@ -42,7 +44,7 @@ def measure(dx, size, steps, threads):
 
 def projection(cost_per_particle_step, dx=0.002, size=0.5, t_end=150e-6):
     particles = int(round(0.5 * size / dx)) ** 3
-    steps = t_end / (MEAN_DT_5MM * dx / 0.005)
+    steps = t_end / (MEAN_DT_2MM * dx / 0.002)
     return particles, steps, particles * steps * cost_per_particle_step
 
 
@@ -63,7 +65,7 @@ def main():
     particles, steps, wall = projection(best)
     print(f"\ncost per particle-step (best): {best * 1e6:.1f} us")
     print(f"projection dx = 2 mm octant: {particles} particles, ~{steps:.0f} steps to 150 us, "
-          f"{wall / 3600:.1f} h (goal 1 h: {wall / 3600:.0f}x too slow)")
+          f"{wall / 3600:.2f} h at this cost per particle-step (goal 1 h)")
 
 
 if __name__ == "__main__":

@@ -3,16 +3,17 @@
 Library use mirrors the command line::
 
     import hybrid_uwx
-    case = hybrid_uwx.load_case("dambreak-2d", ["dx=0.005", "t_end=0.2"])
-    summary = hybrid_uwx.run(case, out="runs/db")
+    case = hybrid_uwx.load_case("undex-axisym", ["dx=0.002", "t_end=1e-4"])
+    summary = hybrid_uwx.run(case, out="runs/shock")
 """
 __version__ = "0.1.0"
 
 
-def load_case(case="dambreak-2d", overrides=None):
-    """Resolve a built-in case name or a TOML file plus overrides (see hybrid_uwx.io.case)."""
-    from .io.case import load_case as _load
-    return _load(case, overrides)
+def load_case(case=None, overrides=None):
+    """Resolve a built-in case name or a TOML file plus overrides (see hybrid_uwx.io.case);
+    no case: the default one, ``hybrid_uwx.io.case.DEFAULT_CASE``."""
+    from .io.case import DEFAULT_CASE, load_case as _load
+    return _load(DEFAULT_CASE if case is None else case, overrides)
 
 
 def run(case, out="runs/out", resume=False, quiet=False):

@@ -10,7 +10,7 @@ import os
 import sys
 from pathlib import Path
 
-DEFAULT_CASE = "dambreak-2d"
+from .io.case import DEFAULT_CASE
 
 
 class _Parser(argparse.ArgumentParser):

@@ -63,8 +63,8 @@ class Mode:
     reference_dx: float = 1.0e-4
 
 
-# full: the 3D octant at 3 mm (0.21 M particles, 10 min here on two threads, the whole
-# mode 17 min; the paper's 2 mm, 0.70 M particles, took 40 min to 150 us, so about 50 min
+# full: the 3D octant at 3 mm (0.21 M particles, 7.6 min here on two threads, the whole
+# mode 16 min; the paper's 2 mm, 0.70 M particles, took 32 min to 150 us, so about 40 min
 # to 190 us); its runs checkpoint every 5 min and a new call resumes them.
 # quick: the same 1 mm axisymmetric run as full (the acceptance spacing of the 1D
 # comparison), the like-for-like pair at 5 mm

@@ -293,7 +293,10 @@ def _check_common(case):
                         f"t_end = {case['t_end']!r} [s]")
 
 
-def load_case(case="dambreak-2d", overrides=None):
+DEFAULT_CASE = "undex-axisym"  # what ``hybrid-uwx run`` runs without a case name
+
+
+def load_case(case=DEFAULT_CASE, overrides=None):
     """Resolve a case: a built-in name, a TOML file or a ``Case``, plus overrides.
 
     ``overrides`` is a dict or a list of 'key=value' strings.  Every value is checked

@@ -145,6 +145,44 @@ class SPHConfig:
         return 0.8 if self.axisymmetric else 1.0
 
 
+@njit(cache=True, parallel=True)
+def _near_any(x, targets, radius):
+    """Mask of the rows of x (n, d) within ``radius`` of any row of targets (t, d)."""
+    n = x.shape[0]
+    out = np.zeros(n, dtype=np.bool_)
+    r2 = radius * radius
+    for i in prange(n):
+        for t in range(targets.shape[0]):
+            d2 = 0.0
+            for a in range(x.shape[1]):
+                q = x[i, a] - targets[t, a]
+                d2 += q * q
+            if d2 < r2:
+                out[i] = True
+                break
+    return out
+
+
+def _mirrored_points(points, lo, hi, mirror_lo, mirror_hi):
+    """The points and their reflections in every combination of the active mirror planes
+    (an image of a particle reaches a point only if the particle is as near the point's
+    reflection)."""
+    out = [points]
+    for a in range(points.shape[1]):
+        more = []
+        for q in out:
+            if mirror_lo[a]:
+                r = q.copy()
+                r[:, a] = 2.0 * lo[a] - r[:, a]
+                more.append(r)
+            if mirror_hi[a]:
+                r = q.copy()
+                r[:, a] = 2.0 * hi[a] - r[:, a]
+                more.append(r)
+        out += more
+    return np.concatenate(out)
+
+
 def _pad3(a):
     out = np.zeros((a.shape[0], 3))
     out[:, :a.shape[1]] = a
@@ -182,6 +220,7 @@ class SPHSolver:
         self.step = 0
         self._stage1 = None
         self._pairs = None
+        self._fields = None
         # free-surface indicator of the last evaluation (1 = interior), per particle
         self._indicator = np.ones(n)
         self._gravity = np.zeros(3)
@@ -205,6 +244,7 @@ class SPHSolver:
         self.ghosts = np.flatnonzero(self.state.kind == WALL)
         self._stage1 = None
         self._pairs = None
+        self._fields = None
 
     def get_state(self):
         out = {"state/" + k: v for k, v in self.state.arrays().items()}
@@ -225,6 +265,7 @@ class SPHSolver:
         self.ghosts = np.flatnonzero(self.state.kind == WALL)
         self._stage1 = None
         self._pairs = None
+        self._fields = None
 
     # ------------------------------------------------------------------ evaluation
     def _pair_lists(self, x, h, reuse):
@@ -567,6 +608,10 @@ class SPHSolver:
         return out[:, :self.dim]
 
     def fields(self):
+        """Output fields of the current state (pressure from the EOS); computed once per
+        state (the cache is dropped wherever the state changes, with ``_stage1``)."""
+        if self._fields is not None:
+            return self._fields
         s = self.state
         fl = self.fluid
         p = s.pressure.copy()
@@ -575,10 +620,12 @@ class SPHSolver:
         _equation_of_state(s.material[fl], self.materials.kinds, self.materials.params,
                            s.density[fl], s.internal_energy[fl], tmp_p, tmp_c)
         p[fl] = tmp_p
-        return {"position": _pad3(s.position), "velocity": _pad3(s.velocity),
-                "density": s.density, "pressure": p, "internal_energy": s.internal_energy,
-                "mass": s.mass, "smoothing_length": s.smoothing_length,
-                "material": s.material, "kind": s.kind}
+        self._fields = {"position": _pad3(s.position), "velocity": _pad3(s.velocity),
+                        "density": s.density, "pressure": p,
+                        "internal_energy": s.internal_energy, "mass": s.mass,
+                        "smoothing_length": s.smoothing_length, "material": s.material,
+                        "kind": s.kind}
+        return self._fields
 
     def probe(self, points):
         """Shepard-interpolated fluid pressure at ``points`` (m, 3) [Pa]; periodic and
@@ -589,6 +636,17 @@ class SPHSolver:
         fl = self.fluid
         f = self.fields()
         pts = np.ascontiguousarray(np.asarray(points, float).reshape(-1, 3)[:, :dim])
+        h_all = s.smoothing_length[fl]
+        h_max = h_all.max()
+        qh = np.full(pts.shape[0], np.median(h_all))
+        if not any(cfg.periodic[:dim]):
+            # only particles within a support of a point or of its mirror images can take
+            # part (the same neighbours as a search over all of them)
+            reach = _mirrored_points(pts, cfg.domain_lo[:dim], cfg.domain_hi[:dim],
+                                     cfg.mirror_lo[:dim], cfg.mirror_hi[:dim])
+            near = fl[_near_any(np.ascontiguousarray(s.position[fl]), reach, SUPPORT * h_max)]
+            if near.size:
+                fl = near
         x = s.position[fl]
         h = s.smoothing_length[fl]
         pressure = f["pressure"][fl]
@@ -596,13 +654,12 @@ class SPHSolver:
         if any(cfg.periodic[:dim]) or any(cfg.mirror_lo[:dim]) or any(cfg.mirror_hi[:dim]):
             src, img_pos, _ = build_images(x, cfg.domain_lo[:dim], cfg.domain_hi[:dim],
                                            cfg.periodic[:dim], cfg.mirror_lo[:dim],
-                                           cfg.mirror_hi[:dim], SUPPORT * h.max())
+                                           cfg.mirror_hi[:dim], SUPPORT * h_max)
             x = np.concatenate([x, img_pos])
             h = np.concatenate([h, h[src]])
             pressure = np.concatenate([pressure, pressure[src]])
             volume = np.concatenate([volume, volume[src]])
         x3 = _pad3(x)
-        qh = np.full(pts.shape[0], np.median(h))
         off, nb = self._search(_pad3(pts), qh, x3, h)
         out = np.empty(pts.shape[0])
         operators.shepard_interpolation(off, nb, _pad3(pts), qh, x3, volume, h, dim,
