@@ -33,15 +33,16 @@ def test_probe_equals_a_brute_force_shepard_sum_with_mirror_images():
     p = solver.fields()["pressure"][fl]
     area = axisymmetric.meridian_area(s.mass[fl], s.density[fl], x[:, 0])
     signs = [(1, 1), (-1, 1), (1, -1), (-1, -1)]
-    xs = np.concatenate([x * np.array(sg) for sg in signs])
-    hs, ps, ws = (np.tile(a, len(signs)) for a in (h, p, area))
-    hq = np.median(h)
-    tree = cKDTree(xs)
+    source_x = np.concatenate([x * np.array(sign) for sign in signs])
+    source_h, source_p, source_area = (np.tile(a, len(signs)) for a in (h, p, area))
+    probe_h = np.median(h)
+    tree = cKDTree(source_x)
     for point, value in zip(points[:, :2], probed):
-        near = np.array(tree.query_ball_point(point, hq + hs.max()))
-        r = np.linalg.norm(xs[near] - point, axis=1)
-        inside = r < hq + hs[near]
+        near = np.array(tree.query_ball_point(point, probe_h + source_h.max()))
+        distance = np.linalg.norm(source_x[near] - point, axis=1)
+        inside = distance < probe_h + source_h[near]
         j = near[inside]
-        w = np.array([kernel_value(rr, 0.5 * (hq + hh), 2) for rr, hh in zip(r[inside], hs[j])])
-        w *= ws[j]
-        np.testing.assert_allclose(value, np.sum(w * ps[j]) / np.sum(w), rtol=1e-12)
+        weight = np.array([kernel_value(r, 0.5 * (probe_h + hj), 2)
+                           for r, hj in zip(distance[inside], source_h[j])]) * source_area[j]
+        np.testing.assert_allclose(value, np.sum(weight * source_p[j]) / np.sum(weight),
+                                   rtol=1e-12)

@@ -82,7 +82,8 @@ def report(ref, rows, suffix=""):
             lines.append(f"| {r['dx'] * 1e3:g} | {r['particles']} | {r['steps']} | "
                          f"{r['wall_s']:.0f} | {r['energy']:.2e} | {k:g} | "
                          f"{e['peak_pa'] * 100:+.1f} % | {e['arrival_s'] * 100:+.2f} % | "
-                         f"{e['impulse_pa_s'] * 100:+.1f} % | {e['impulse_common_pa_s'] * 100:+.1f} % | "
+                         f"{e['impulse_pa_s'] * 100:+.1f} % | "
+                         f"{e['impulse_common_pa_s'] * 100:+.1f} % | "
                          f"{g['peak_spread'] * 100:.1f} % |")
     lines += ["", "Observed orders of |error| between successive spacings:", ""]
     for k in STANDOFFS:
