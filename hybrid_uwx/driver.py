@@ -244,7 +244,11 @@ def _interrupt(out, solver, state, wall_s, log, signum):
 
 def _state_problem(solver, case):
     """The solver's own health verdict, else the first item with a non-finite field,
-    density <= 0 or pressure below ``min_pressure``; None when the state is sound."""
+    density <= 0 or pressure below ``min_pressure``; None when the state is sound.  A
+    solver with a fast ``is_sound(min_pressure)`` answers the common case first."""
+    is_sound = getattr(solver, "is_sound", None)
+    if is_sound is not None and is_sound(case["min_pressure"]):
+        return None
     problem = solver.health()
     if problem:
         return problem

@@ -17,8 +17,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .neighbours import (_compress, _gap as _box_gap, bin_particles, empty_lists,
-                         search_arrays, search_buffer)
+from .neighbours import (_compress, _gap as _box_gap, bin_particles, bounding_box,
+                         empty_lists, search_arrays, search_buffer)
 
 
 @njit(cache=True)
@@ -173,8 +173,8 @@ def find_neighbours_adaptive(query_x, query_h, source_x, source_h):
     if source_x.shape[0] == 0 or query_x.shape[0] == 0:
         return empty_lists(query_x.shape[0])
     cell = 2.0 * float(np.median(source_h))
-    lo = source_x.min(axis=0) - 1e-12
-    hi = source_x.max(axis=0)
+    lo, hi = bounding_box(source_x)
+    lo -= 1e-12
     cell_start, order, shape = bin_particles(source_x, lo, hi, cell)
     hcell = cell_max_h(source_h, cell_start, order)
     hmax = float(source_h.max())

@@ -19,6 +19,22 @@ from numba import njit, prange
 
 
 @njit(cache=True)
+def bounding_box(x):
+    """(lo, hi): the smallest and largest coordinate along each column of x (n, d), n > 0
+    (one pass; numpy's axis-0 reductions of a narrow array are several times slower)."""
+    lo = x[0].copy()
+    hi = x[0].copy()
+    for i in range(1, x.shape[0]):
+        for a in range(x.shape[1]):
+            v = x[i, a]
+            if v < lo[a]:
+                lo[a] = v
+            if v > hi[a]:
+                hi[a] = v
+    return lo, hi
+
+
+@njit(cache=True)
 def _grid_shape(lo, hi, cell_size):
     dim = lo.shape[0]
     shape = np.ones(3, dtype=np.int64)
@@ -196,8 +212,8 @@ def find_neighbours(query_x, query_h, source_x, source_h):
     # of the full support (about 2x fewer in 3D)
     reach = 2
     cell_size = float(query_h.max() + source_h.max()) / reach
-    lo = source_x.min(axis=0) - 1e-12
-    hi = source_x.max(axis=0)
+    lo, hi = bounding_box(source_x)
+    lo -= 1e-12
     cell_start, order, shape = bin_particles(source_x, lo, hi, cell_size)
     while True:
         cap = _capacity["cap"]
@@ -213,8 +229,8 @@ def find_neighbours(query_x, query_h, source_x, source_h):
 def spatial_order(x, cell_size):
     """Permutation that sorts particles by cell (neighbours near in memory)."""
     x = np.ascontiguousarray(x, dtype=np.float64)
-    lo = x.min(axis=0) - 1e-12
-    _, order, _ = bin_particles(x, lo, x.max(axis=0), float(cell_size))
+    lo, hi = bounding_box(x)
+    _, order, _ = bin_particles(x, lo - 1e-12, hi, float(cell_size))
     return order
 
 

@@ -63,8 +63,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..eos.core import pressure as eos_pressure, sound_speed as eos_sound_speed
-from . import axisymmetric, far_field, operators, shifting
+from ..eos.core import pressure as eos_pressure, pressure_and_sound_speed
+from . import axisymmetric, far_field, operators, shifting, step_kernels
 from .adaptive_search import find_neighbours_adaptive
 from .equations import fluid_rates
 from .kernels import SUPPORT
@@ -81,8 +81,14 @@ PAIR_SKIN = 0.05
 def _equation_of_state(material, kinds, params, rho, e, p, c):
     for i in prange(rho.shape[0]):
         m = material[i]
+        p[i], c[i] = pressure_and_sound_speed(kinds[m], params[m], rho[i], e[i])
+
+
+@njit(cache=True, parallel=True)
+def _eos_pressure(material, kinds, params, rho, e, p):
+    for i in prange(rho.shape[0]):
+        m = material[i]
         p[i] = eos_pressure(kinds[m], params[m], rho[i], e[i])
-        c[i] = eos_sound_speed(kinds[m], params[m], rho[i], e[i])
 
 
 @dataclass
@@ -240,8 +246,15 @@ class SPHSolver:
         self.mirror = self.mirror[order]
         self.flip = self.flip[order]
         self._indicator = self._indicator[order]
+        self._find_kinds()
+
+    def _find_kinds(self):
+        """Index arrays of the fluid particles and the wall ghosts; ``_sel`` selects the
+        fluid rows in numpy expressions: a slice (views, no copies) when every particle is
+        fluid, as in the free-field shock runs, else the index array."""
         self.fluid = np.flatnonzero(self.state.kind == FLUID)
         self.ghosts = np.flatnonzero(self.state.kind == WALL)
+        self._sel = slice(None) if self.ghosts.size == 0 else self.fluid
         self._stage1 = None
         self._pairs = None
         self._fields = None
@@ -261,16 +274,13 @@ class SPHSolver:
         self._indicator = np.asarray(data["indicator"])
         self.time = float(data["time"])
         self.step = int(data["step"])
-        self.fluid = np.flatnonzero(self.state.kind == FLUID)
-        self.ghosts = np.flatnonzero(self.state.kind == WALL)
-        self._stage1 = None
-        self._pairs = None
-        self._fields = None
+        self._find_kinds()
 
     # ------------------------------------------------------------------ evaluation
     def _pair_lists(self, x, h, reuse):
-        """Images (source index, sign, positions) and the neighbour lists of the fluid
-        particles and the ghosts' mirror points among particles and images.
+        """Images (source index, sign, positions), the 3-column positions of particles
+        and images, and the neighbour lists of the fluid particles and the ghosts' mirror
+        points among them.
 
         The first evaluation of a step searches with every support widened by the skin
         (1 + PAIR_SKIN) and keeps the lists; the step's second evaluation (``reuse``)
@@ -283,10 +293,12 @@ class SPHSolver:
         kept = self._pairs
         if reuse and kept is not None:
             x0, h0, src, img_sign, img_shift, offsets, neighbours = kept
-            moved = np.sqrt(np.max(np.sum((x - x0) ** 2, axis=1))) if x.size else 0.0
-            grown = float(np.max(h - h0)) if h.size else 0.0
+            moved = step_kernels.largest_displacement(x, x0)
+            grown = step_kernels.largest_growth(h, h0)
             if 2.0 * moved + 2.0 * max(grown, 0.0) < PAIR_SKIN * 2.0 * float(h0.min()):
-                return src, img_sign, x[src] * img_sign + img_shift, offsets, neighbours
+                img_pos = x[src] * img_sign + img_shift
+                X = np.concatenate([_pad3(x), _pad3(img_pos)])
+                return src, img_sign, img_pos, X, offsets, neighbours
         widened = h * (1.0 + PAIR_SKIN)
         has_images = any(cfg.periodic[:dim]) or any(cfg.mirror_lo[:dim]) \
             or any(cfg.mirror_hi[:dim])
@@ -302,12 +314,16 @@ class SPHSolver:
         gh = self.ghosts
         X = np.concatenate([_pad3(x), _pad3(img_pos)])
         H = np.concatenate([widened, widened[src]])
-        queries = np.concatenate([_pad3(x)[fl], _pad3(self.mirror[gh])])
-        qh = np.concatenate([widened[fl], widened[gh]])
+        if gh.size:
+            queries = np.concatenate([X[fl], _pad3(self.mirror[gh])])
+            qh = np.concatenate([widened[fl], widened[gh]])
+        else:
+            queries = X[:x.shape[0]]
+            qh = widened
         offsets, neighbours = self._search(queries, qh, X, H)
         self._pairs = (x.copy(), h.copy(), src, img_sign, img_pos - x[src] * img_sign,
                        offsets, neighbours)
-        return src, img_sign, img_pos, offsets, neighbours
+        return src, img_sign, img_pos, X, offsets, neighbours
 
     def _evaluate(self, x, v, rho, e, h, want_shift=False, reuse=False):
         """Rates for the fluid particles at the real-particle fields (x, v, rho, e, h);
@@ -316,21 +332,24 @@ class SPHSolver:
         s = self.state
         dim = self.dim
         n = s.n
-        x3 = _pad3(x)
         v3 = _pad3(v)
         mats = self.materials
         p = np.zeros(n)
         c = np.zeros(n)
         fl = self.fluid
-        _equation_of_state(s.material[fl], mats.kinds, mats.params, rho[fl], e[fl],
-                           p_f := np.empty(fl.size), c_f := np.empty(fl.size))
-        p[fl] = p_f
-        c[fl] = c_f
+        sel = self._sel
+        if isinstance(sel, slice):
+            _equation_of_state(s.material, mats.kinds, mats.params, rho, e, p, c)
+        else:
+            _equation_of_state(s.material[fl], mats.kinds, mats.params, rho[fl], e[fl],
+                               p_f := np.empty(fl.size), c_f := np.empty(fl.size))
+            p[fl] = p_f
+            c[fl] = c_f
         # images and neighbour lists: fluid targets first, then ghost mirror points
-        src, img_sign, img_pos, offsets, neighbours = self._pair_lists(x, h, reuse)
+        src, img_sign, img_pos, X, offsets, neighbours = self._pair_lists(x, h, reuse)
+        x3 = X[:n]  # the particles' rows (a view: read only)
         sign3 = np.ones((src.size, 3))
         sign3[:, :dim] = img_sign
-        X = np.concatenate([x3, _pad3(img_pos)])
         H = np.concatenate([h, h[src]])
         kind = np.concatenate([s.kind, s.kind[src]])
         material = np.concatenate([s.material, s.material[src]])
@@ -393,8 +412,11 @@ class SPHSolver:
         operators.renormalised_gradients(targets, fo, neighbours, X, volume, H, dim, material,
                                          RHO, LAM, want_shift, correction, indicator, g_f,
                                          grad_lam, V3, bulk, div)
-        grad_rho = np.zeros((n, 3))
-        grad_rho[fl] = g_f
+        if isinstance(sel, slice):
+            grad_rho = g_f
+        else:
+            grad_rho = np.zeros((n, 3))
+            grad_rho[fl] = g_f
         GRAD = extend(grad_rho, sign3)
         own_gradient = kind != WALL
         drho = np.empty(nf)
@@ -402,7 +424,7 @@ class SPHSolver:
         de = np.empty(nf)
         shift_sum = np.empty((nf, 3))
         max_mu = np.empty(nf)
-        spacing = h[fl] / cfg.h_over_dx
+        spacing = h[sel] / cfg.h_over_dx
         alpha_pairs = cfg.alpha * cfg.viscosity_scale
         beta_pairs = cfg.beta * cfg.viscosity_scale
         bulk_mu = None
@@ -432,8 +454,8 @@ class SPHSolver:
             # volumetric density, h ~ rho^(-1/3) (sph.axisymmetric): the meridian-area
             # form h ~ (r rho)^(-1/2) diverges for a ring drifting to the axis
             benz_dim = 3 if cfg.axisymmetric else dim
-            rates["dh"] = -h[fl] / (benz_dim * rho[fl]) * drho
-        self._indicator[fl] = indicator
+            rates["dh"] = -h[sel] / (benz_dim * rho[sel]) * drho
+        self._indicator[sel] = indicator
         if want_shift:
             rates.update(indicator=indicator, grad_indicator=grad_lam, shift_sum=shift_sum)
         return rates
@@ -444,7 +466,7 @@ class SPHSolver:
         corrected divergence ``div`` of the renormalisation pass (plus u_r/r in (r, z));
         returns q and mu_i = h_i |D_i| of compressing particles for the time step."""
         cfg = self.config
-        fl = self.fluid
+        fl = self._sel
         if cfg.axisymmetric:
             div += v3[fl, 0] / np.maximum(x3[fl, 0], cfg.axis_floor * h[fl])
         hd = h[fl] * np.minimum(div, 0.0)
@@ -457,23 +479,25 @@ class SPHSolver:
         wall, so that a uniform pressure is balanced at walls; images their source's
         reflected S L S (S = diag(sign))."""
         gh = self.ghosts
-        full = np.broadcast_to(np.eye(3), (self.state.n, 3, 3)).copy()
-        full[self.fluid] = correction
 
         def reflect(a, signs):
             return a * signs[:, :, None] * signs[:, None, :]
 
-        if gh.size:
-            # the ghosts' own entries are excluded from the interpolation (fluid sources)
-            sources = np.concatenate([full, reflect(full[src], sign3)]).reshape(-1, 9)
-            l_gh = np.empty((gh.size, 9))
-            mls_interpolate(ghost_offsets, ghost_neighbours, mirror3, h[gh], X, volume, H,
-                            self.dim, kind == FLUID, sources, l_gh)
-            flip3 = np.ones((gh.size, 3))
-            flip3[:, :self.dim] = self.flip[gh]
-            l_gh = reflect(l_gh.reshape(-1, 3, 3), flip3)
-            ok = np.all(np.isfinite(l_gh), axis=(1, 2))
-            full[gh[ok]] = l_gh[ok]
+        if not gh.size:
+            # every particle is fluid, in order: the sources are L and its images
+            return np.concatenate([correction, reflect(correction[src], sign3)])
+        full = np.broadcast_to(np.eye(3), (self.state.n, 3, 3)).copy()
+        full[self.fluid] = correction
+        # the ghosts' own entries are excluded from the interpolation (fluid sources)
+        sources = np.concatenate([full, reflect(full[src], sign3)]).reshape(-1, 9)
+        l_gh = np.empty((gh.size, 9))
+        mls_interpolate(ghost_offsets, ghost_neighbours, mirror3, h[gh], X, volume, H,
+                        self.dim, kind == FLUID, sources, l_gh)
+        flip3 = np.ones((gh.size, 3))
+        flip3[:, :self.dim] = self.flip[gh]
+        l_gh = reflect(l_gh.reshape(-1, 3, 3), flip3)
+        ok = np.all(np.isfinite(l_gh), axis=(1, 2))
+        full[gh[ok]] = l_gh[ok]
         return np.concatenate([full, reflect(full[src], sign3)])
 
     def _weights(self, mass, density, positions):
@@ -525,20 +549,19 @@ class SPHSolver:
         r = self._first_stage()
         cfg = self.config
         fl = self.fluid
-        h = self.state.smoothing_length[fl]
-        c = r["c"][fl]
-        speed = np.linalg.norm(self.state.velocity[fl], axis=1)
+        h = self.state.smoothing_length
         scale = cfg.viscosity_scale if cfg.viscosity_form == "monaghan" else 1.0
         alpha = cfg.alpha * scale
         beta = cfg.beta * scale
-        dt_cv = cfg.cfl * np.min(h / (c + speed + 0.6 * (alpha * c + beta * r["max_mu"])))
-        acc = np.linalg.norm(r["dv"], axis=1).max()
-        dt_f = 0.25 * np.sqrt(h.min() / acc) if acc > 0 else np.inf
+        bound, acc = step_kernels.step_bound(fl, h, r["c"], self.state.velocity, r["max_mu"],
+                                             r["dv"], alpha, beta)
+        dt_cv = cfg.cfl * bound
+        dt_f = 0.25 * np.sqrt(h[self._sel].min() / acc) if acc > 0 else np.inf
         return float(min(dt_cv, dt_f))
 
     def advance(self, dt):
         s = self.state
-        fl = self.fluid
+        fl = self._sel
         r1 = self._first_stage()
         x = s.position.copy()
         v = s.velocity.copy()
@@ -592,8 +615,8 @@ class SPHSolver:
     def _shift(self, r):
         """delta+ displacement of the fluid particles from the half-step data."""
         cfg = self.config
-        fl = self.fluid
-        nf = fl.size
+        fl = self._sel
+        nf = self.fluid.size
         speed = np.linalg.norm(self.state.velocity[fl], axis=1).max() if nf else 0.0
         c0 = self.materials.reference_sound_speed.max()
         coefficient = cfg.cfl * speed / c0
@@ -613,13 +636,16 @@ class SPHSolver:
         if self._fields is not None:
             return self._fields
         s = self.state
-        fl = self.fluid
+        fl = self._sel
         p = s.pressure.copy()
-        tmp_c = np.empty(fl.size)
-        tmp_p = np.empty(fl.size)
-        _equation_of_state(s.material[fl], self.materials.kinds, self.materials.params,
-                           s.density[fl], s.internal_energy[fl], tmp_p, tmp_c)
-        p[fl] = tmp_p
+        if isinstance(fl, slice):
+            _eos_pressure(s.material, self.materials.kinds, self.materials.params,
+                          s.density, s.internal_energy, p)
+        else:
+            tmp_p = np.empty(fl.size)
+            _eos_pressure(s.material[fl], self.materials.kinds, self.materials.params,
+                          s.density[fl], s.internal_energy[fl], tmp_p)
+            p[fl] = tmp_p
         self._fields = {"position": _pad3(s.position), "velocity": _pad3(s.velocity),
                         "density": s.density, "pressure": p,
                         "internal_energy": s.internal_energy, "mass": s.mass,
@@ -665,6 +691,19 @@ class SPHSolver:
         operators.shepard_interpolation(off, nb, _pad3(pts), qh, x3, volume, h, dim,
                                         np.ones(x.shape[0], dtype=np.bool_), pressure, out)
         return out
+
+    def is_sound(self, min_pressure):
+        """True when neither ``health`` nor the driver's scan of ``fields`` (non-finite
+        values, density <= 0, pressure below ``min_pressure``) would find a problem; one
+        numba pass, so those slower checks run only to name what went wrong."""
+        s = self.state
+        f = self.fields()
+        is_fluid = s.kind == FLUID
+        margin = SUPPORT * s.smoothing_length.max()
+        return bool(step_kernels.is_sound(
+            is_fluid, s.position, s.velocity, s.density, s.internal_energy, f["pressure"],
+            s.mass, s.smoothing_length, np.asarray(self.config.domain_lo, float)[:self.dim],
+            np.asarray(self.config.domain_hi, float)[:self.dim], margin, float(min_pressure)))
 
     def health(self):
         s = self.state
