@@ -4,6 +4,7 @@ import pytest
 
 from hybrid_uwx.eos import (TAIT, STIFFENED_GAS, IDEAL_GAS, MIE_GRUNEISEN, JWL,
                             P_MIN_SLOT, pressure, unclipped_pressure, sound_speed,
+                            pressure_and_sound_speed,
                             energy_from_pressure, density_from_pressure, tait_params,
                             water_tait, water_mie_gruneisen, tnt_jwl,
                             water_stiffened_gas, air, ambient_state, tnt_detonation_state)
@@ -123,6 +124,28 @@ def test_cavitation_cut_off_clips_pressure_and_keeps_sound_speed_positive():
     kind, params = tnt_jwl(p_min=0.0)
     c = sound_speed(kind, params, 1e-3, 0.0)
     assert np.isfinite(c) and c > 0.0
+
+
+def test_gruneisen_factor_is_floored_at_zero_in_deep_tension():
+    # gamma0 + a mu changes sign at rho0 (1 - gamma0/a) = 646 kg/m^3; below it the law is
+    # the cold term alone: p = rho0 C^2 mu whatever e, and c = C
+    kind, params = water_mie_gruneisen()
+    rho = 150.0  # a water particle carried into the products (axisymmetric shock run)
+    mu = rho / 1000.0 - 1.0
+    for e in (-4.4e5, 0.0, 4.46e5):
+        assert unclipped_pressure(kind, params, rho, e) == pytest.approx(
+            1000.0 * 1480.0**2 * mu, rel=1e-14)
+        assert sound_speed(kind, params, rho, e) == pytest.approx(1480.0, rel=1e-14)
+    # continuous at the floor: just above it the energy term is nearly gone
+    rho_floor = 1000.0 * (1.0 - 0.4934 / 1.3937)
+    e = 4.46e5
+    above = unclipped_pressure(kind, params, rho_floor * (1 + 1e-9), e)
+    cold = 1000.0 * 1480.0**2 * (rho_floor / 1000.0 - 1.0)
+    assert above == pytest.approx(cold, rel=1e-8)
+    # with the cavitation cut-off the state is clipped and keeps c = C
+    kind, params = water_mie_gruneisen(p_min=0.0)
+    assert pressure_and_sound_speed(kind, params, rho, e) == pytest.approx((0.0, 1480.0),
+                                                                           rel=1e-14)
 
 
 def test_ideal_and_stiffened_gas_sound_speed_closed_forms():

@@ -30,6 +30,16 @@ for MIE_GRUNEISEN and JWL c^2 is floored at ``SOUND_SPEED_FLOOR**2`` so that it 
 and positive in tension or extreme expansion (the floor only matters far outside the
 calibrated range: for water in tension c^2 = C^2 + a e + p (gamma0 + a mu) rho0/rho^2 ~ C^2).
 
+The Gruneisen factor gamma0 + a mu of MIE_GRUNEISEN is floored at zero.  The linear form is
+a correction about mu = 0; extrapolated far into tension it changes sign below
+rho0 (1 - gamma0/a) (646 kg/m^3 for water), where a negative gamma turns the energy
+equation unstable: an expanding particle loses energy, and with gamma < 0 a falling e
+raises p, which drives the expansion on.  Only water carried into the expanding products
+gets there (rho 24-150 kg/m^3 in the axisymmetric shock run at 1 mm: one such particle
+blew up, another had c = 8.5 km/s from the term p k / rho^2 of two negative factors and
+set the time step of the whole run).  With the floor such a state has p = rho0 C^2 mu
+(cut off in a run with cavitation) and c = C.
+
 MIE_GRUNEISEN, JWL, STIFFENED_GAS and IDEAL_GAS are linear in e, p = p_cold(rho) +
 k(rho) e, so ``energy_from_pressure`` inverts them exactly; TAIT ignores e (returns 0).
 ``density_from_pressure`` is analytic for TAIT, STIFFENED_GAS and IDEAL_GAS and uses a
@@ -70,7 +80,8 @@ def tait_sound_speed(params, rho):
 def mie_gruneisen_terms(params, rho):
     """Split of the Mie-Gruneisen law as p = p_cold(rho) + k(rho) e (LS-DYNA *EOS_GRUNEISEN).
 
-    Returns (p_cold, dp_cold/drho, k, dk/drho) with k = (gamma0 + a mu) rho0, mu = rho/rho0 - 1,
+    Returns (p_cold, dp_cold/drho, k, dk/drho) with k = max(gamma0 + a mu, 0) rho0,
+    mu = rho/rho0 - 1,
     p_cold the Hugoniot term of the module docstring (compression branch for mu > 0,
     linear tension branch for mu <= 0).  Both branches give dp_cold/drho = C^2 at mu = 0.
     """
@@ -84,6 +95,10 @@ def mie_gruneisen_terms(params, rho):
     mu = rho / rho0 - 1.0
     k = (gamma0 + a * mu) * rho0
     dk_drho = a
+    if k < 0.0:
+        # deep tension: the Gruneisen factor floored at zero (module docstring)
+        k = 0.0
+        dk_drho = 0.0
     if mu > 0.0:
         k1 = 1.0 - 0.5 * gamma0
         numer = mu * (1.0 + k1 * mu - 0.5 * a * mu * mu)
