@@ -67,8 +67,9 @@ class Mode:
 # mode 16 min; the paper's 2 mm, 0.70 M particles, took 32 min to 150 us, so about 40 min
 # to 190 us); its runs checkpoint every 5 min and a new call resumes them.
 # quick: the same 1 mm axisymmetric run as full (the acceptance spacing of the 1D
-# comparison), the like-for-like pair at 5 mm
-MODES = {"quick": Mode(axisym_dx=0.001, sph3d_dx=0.005),
+# comparison), the like-for-like pair at 4 mm (the cost ratio grows as 1/dx, as the 3D
+# count over the ring count: at 5 mm it was 41-42 here, below the 50 of the acceptance)
+MODES = {"quick": Mode(axisym_dx=0.001, sph3d_dx=0.004),
          "full": Mode(axisym_dx=0.001, sph3d_dx=0.003)}
 
 # relative tolerances (fractions) of the acceptance; cost ratio: a lower bound

@@ -243,8 +243,10 @@ class SPHSolver:
         s = self.state
         order = spatial_order(s.position, SUPPORT * s.smoothing_length.max())
         self.state = s.take(order)
-        self.mirror = self.mirror[order]
-        self.flip = self.flip[order]
+        if np.any(s.kind == WALL):
+            # (only wall ghosts read theirs: nothing to permute without ghosts)
+            self.mirror = self.mirror[order]
+            self.flip = self.flip[order]
         self._indicator = self._indicator[order]
         self._find_kinds()
 
