@@ -44,6 +44,10 @@ class Solver(Protocol):
         (particle or cell index and position), the quantity and its value (NaN, negative
         density, pressure below the cut-off)."""
 
+    # optional: ``is_sound(min_pressure) -> bool``, True when ``health`` would find nothing
+    # and no field is non-finite, no density <= 0 and no pressure below ``min_pressure``;
+    # a fast path the driver asks first (``driver._state_problem``)
+
     def diagnostics(self) -> dict:
         """Conserved totals: ``{"mass": .., "momentum": [..], "energy": ..}``."""
 
