@@ -35,10 +35,11 @@ a correction about mu = 0; extrapolated far into tension it changes sign below
 rho0 (1 - gamma0/a) (646 kg/m^3 for water), where a negative gamma turns the energy
 equation unstable: an expanding particle loses energy, and with gamma < 0 a falling e
 raises p, which drives the expansion on.  Only water carried into the expanding products
-gets there (rho 24-150 kg/m^3 in the axisymmetric shock run at 1 mm: one such particle
-blew up, another had c = 8.5 km/s from the term p k / rho^2 of two negative factors and
-set the time step of the whole run).  With the floor such a state has p = rho0 C^2 mu
-(cut off in a run with cavitation) and c = C.
+gets there: in the axisymmetric shock runs such a particle (rho 150 kg/m^3 at 2 mm) had
+c = 8.5 km/s from the term p k / rho^2 of two negative factors and set the time step of
+the whole run, and with the bulk C given to cut-off states instead, one at 1 mm
+(rho 24 kg/m^3) blew up.  With the floor such a state has p = rho0 C^2 mu (cut off in a
+run with cavitation) and c = C.
 
 MIE_GRUNEISEN, JWL, STIFFENED_GAS and IDEAL_GAS are linear in e, p = p_cold(rho) +
 k(rho) e, so ``energy_from_pressure`` inverts them exactly; TAIT ignores e (returns 0).
