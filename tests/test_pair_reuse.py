@@ -41,3 +41,41 @@ def test_reused_lists_give_the_rates_of_a_fresh_search(name, overrides):
     far[fl[0]] += 0.2 * h.min()
     solver._evaluate(far, v.copy(), rho.copy(), e.copy(), h.copy(), reuse=True)
     assert solver._pairs is not kept
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_lists_kept_within_every_particles_skin_hold_every_pair_in_reach(dim):
+    """Lists searched at (x0, h0) with h widened by 1 + skin, particles then moved and
+    their h changed as far as ``within_skin`` allows (each by its own share of its skin,
+    large-h particles farther): every pair within h_i + h_j now, found by brute force
+    (cKDTree), is in the kept lists; one particle pushed past its skin is refused."""
+    from scipy.spatial import cKDTree
+
+    from hybrid_uwx.sph.neighbours import find_neighbours
+    from hybrid_uwx.sph.step_kernels import within_skin
+
+    rng = np.random.default_rng(7 + dim)
+    n = 900 if dim == 2 else 1500
+    skin = 0.05
+    x0 = rng.uniform(0.0, 1.0, (n, dim))
+    h0 = rng.uniform(0.03, 0.09, n) if dim == 2 else rng.uniform(0.06, 0.14, n)
+    offsets, neighbours = find_neighbours(x0, h0 * (1 + skin), x0, h0 * (1 + skin))
+    kept = {(q, int(j)) for q in range(n) for j in neighbours[offsets[q]:offsets[q + 1]]}
+    for trial in range(5):
+        # split each particle's skin between a displacement and a growth of h
+        share = rng.uniform(0.0, 1.0, n)
+        direction = rng.normal(size=(n, dim))
+        direction /= np.linalg.norm(direction, axis=1)[:, None]
+        x = x0 + direction * (share * skin * h0)[:, None] * 0.999
+        h = h0 + (1.0 - share) * skin * h0 * 0.999
+        assert within_skin(x, x0, h, h0, skin)
+        tree = cKDTree(x)
+        reach = 2.0 * h.max()
+        for i, j in tree.query_pairs(reach):
+            if np.linalg.norm(x[i] - x[j]) < h[i] + h[j]:
+                assert (i, j) in kept and (j, i) in kept
+        # a single particle past its own skin is refused
+        bad = x.copy()
+        k = int(rng.integers(n))
+        bad[k] = x0[k] + direction[k] * skin * h0[k] * 1.01
+        assert not within_skin(bad, x0, h0, h0, skin)

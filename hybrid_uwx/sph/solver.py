@@ -287,17 +287,15 @@ class SPHSolver:
         The first evaluation of a step searches with every support widened by the skin
         (1 + PAIR_SKIN) and keeps the lists; the step's second evaluation (``reuse``)
         takes them again, with the images moved with their sources, when no pair can have
-        come into reach since: twice the largest displacement plus the largest growth of
-        h stays under the skin of the smallest support.  Pairs beyond the support carry
+        come into reach since: every particle's displacement plus the growth of its h
+        stays within the skin of its own support (``step_kernels.within_skin``).  Pairs beyond the support carry
         zero kernel weight in every pair loop, so the lists only have to hold all pairs."""
         cfg = self.config
         dim = self.dim
         kept = self._pairs
         if reuse and kept is not None:
             x0, h0, src, img_sign, img_shift, offsets, neighbours = kept
-            moved = step_kernels.largest_displacement(x, x0)
-            grown = step_kernels.largest_growth(h, h0)
-            if 2.0 * moved + 2.0 * max(grown, 0.0) < PAIR_SKIN * 2.0 * float(h0.min()):
+            if step_kernels.within_skin(x, x0, h, h0, PAIR_SKIN):
                 img_pos = x[src] * img_sign + img_shift
                 X = np.concatenate([_pad3(x), _pad3(img_pos)])
                 return src, img_sign, img_pos, X, offsets, neighbours

@@ -1,10 +1,15 @@
 """Per-particle loops of the time step that are not pair sums: the time-step bound, the
-largest displacement since the pair lists were built, and the soundness check of a state.
+test that the kept pair lists still hold every pair in reach, and the soundness check of a
+state.
 
 Each is one pass over structure-of-arrays data in numba, in place of chains of numpy
 expressions that allocate a temporary per operation (on a 70 000-ring axisymmetric run those
 chains cost as much as the pair loops).  They compute exactly what the numpy expressions
-they replace computed, in the same floating-point order: a run's results are unchanged.
+they replace computed, in the same floating-point order.  ``within_skin`` replaced a
+global bound (twice the largest displacement plus growth under the skin of the smallest
+support), which refused the kept lists in the first microseconds of a shock run, where the
+fastest particles are the products with the largest h; taking the lists again changes only
+the summation order of the pair sums (round-off).
 """
 import math
 
@@ -40,28 +45,24 @@ def step_bound(fluid, h, c, velocity, max_mu, dv, alpha, beta):
 
 
 @njit(cache=True)
-def largest_displacement(x, x0):
-    """max_i |x_i - x0_i| [m] (0 for no particles)."""
-    largest2 = 0.0
+def within_skin(x, x0, h, h0, skin):
+    """True when every particle has moved, plus grown its h, by no more than the skin of
+    its own support: |x_i - x0_i| + (h_i - h0_i) <= skin h0_i for all i.
+
+    Then lists searched at (x0, h0) with every h widened by (1 + skin) still hold every
+    pair now in reach: a pair left out had |x0_i - x0_j| >= (1 + skin)(h0_i + h0_j), so
+    now |x_i - x_j| >= (1 + skin)(h0_i + h0_j) - |dx_i| - |dx_j| >= h_i + h_j, where the
+    kernel is zero.  Images move and grow with their sources, so the same holds for them
+    (and for the particles an image set built at x0 leaves out, which were farther than a
+    widened support from the mirror)."""
     for i in range(x.shape[0]):
         d2 = 0.0
         for a in range(x.shape[1]):
             q = x[i, a] - x0[i, a]
             d2 += q * q
-        if d2 > largest2:
-            largest2 = d2
-    return math.sqrt(largest2)
-
-
-@njit(cache=True)
-def largest_growth(h, h0):
-    """max_i (h_i - h0_i) [m] (0 for no particles: a shrinking h widens nothing)."""
-    largest = -np.inf if h.shape[0] else 0.0
-    for i in range(h.shape[0]):
-        g = h[i] - h0[i]
-        if g > largest:
-            largest = g
-    return largest
+        if math.sqrt(d2) + (h[i] - h0[i]) > skin * h0[i]:
+            return False
+    return True
 
 
 @njit(cache=True, parallel=True)
