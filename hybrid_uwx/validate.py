@@ -5,7 +5,9 @@ Runs (each through the driver, into ``out/<name>``; a finished run is reused and
 interrupted one resumes from its last checkpoint):
 
 * ``axisym``: ``undex-axisym`` at the mode's finest spacing;
-* ``axisym_matching``: ``undex-axisym`` at the 3D spacing (the like-for-like comparison);
+* ``axisym_matching``: ``undex-axisym`` at the 3D spacing (the like-for-like comparison),
+  run ``TIMING_REPEATS`` times (``axisym_matching_timing<k>``): a run of seconds is timed
+  to about 20 % on a two-core machine, so its cost is the median wall time;
 * ``sph3d``: ``undex-3d``, octant of a water ball, at the 3D spacing;
 * ``reference_1d``: the 1D spherical Lagrangian reference (``reference.spherical1d``) at
   0.1 mm cells;
@@ -71,6 +73,9 @@ class Mode:
 # count over the ring count: at 5 mm it was 41-42 here, below the 50 of the acceptance)
 MODES = {"quick": Mode(axisym_dx=0.001, sph3d_dx=0.004),
          "full": Mode(axisym_dx=0.001, sph3d_dx=0.003)}
+
+# runs of the like-for-like axisymmetric case whose median wall time is its cost
+TIMING_REPEATS = 3
 
 # relative tolerances (fractions) of the acceptance; cost ratio: a lower bound
 TOLERANCES = {
@@ -211,6 +216,15 @@ def validate(mode_name="quick", out="runs/validate", quiet=True, log=print):
     for name, case_name, overrides in plan:
         log(f"validate: {name} ({case_name}, {overrides[0]}) ...")
         runs[name] = _sph_run(name, case_name, overrides + common, out, quiet)
+    # the like-for-like axisymmetric run lasts seconds and is timed to about +-20 % on an
+    # idle two-core machine (2.4-4.0 s measured for the 4 mm run; its 3D partner, 146 s,
+    # to about 2 %): its cost is the median of TIMING_REPEATS runs of the same case
+    name, case_name, overrides = plan[1]
+    repeats = [runs[name][0]["wall_s"]]
+    for k in range(1, TIMING_REPEATS):
+        summary, _, _ = _sph_run(f"{name}_timing{k}", case_name, overrides + common, out,
+                                 True)
+        repeats.append(summary["wall_s"])
     log("validate: 1D spherical reference ...")
     t1, p1, wall_1d, cells_1d = _reference(mode, out)
     gauges = []
@@ -242,6 +256,8 @@ def validate(mode_name="quick", out="runs/validate", quiet=True, log=print):
     cost = {name: {"n_particles": int(summary["n_particles"]), "wall_s": float(summary["wall_s"]),
                    "steps": int(summary["n_steps"])}
             for name, (summary, _, _) in runs.items()}
+    cost["axisym_matching"]["wall_s_runs"] = [float(w) for w in repeats]
+    cost["axisym_matching"]["wall_s"] = float(np.median(repeats))
     cost["reference_1d"] = {"n_cells": cells_1d, "wall_s": wall_1d}
     checks = _checks(gauges, cost)
     spacings = {"axisym": mode.axisym_dx, "axisym_matching": mode.sph3d_dx,
@@ -304,7 +320,9 @@ def format_table(report):
     for name, c in report["cost"].items():
         count = c.get("n_particles", c.get("n_cells"))
         unit = "particles" if "n_particles" in c else "cells"
-        lines.append(f"  {name:16s} {count:>9d} {unit:9s} {c['wall_s']:9.1f} s")
+        runs = c.get("wall_s_runs")
+        each = (" (median of " + ", ".join(f"{w:.1f}" for w in runs) + " s)") if runs else ""
+        lines.append(f"  {name:16s} {count:>9d} {unit:9s} {c['wall_s']:9.1f} s{each}")
     return "\n".join(lines)
 
 

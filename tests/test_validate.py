@@ -33,6 +33,15 @@ def test_validate_reports_every_gauge_and_exits_by_its_checks(tmp_path, monkeypa
     for name in ("axisym", "sph3d", "reference_1d"):
         assert report["cost"][name]["wall_s"] > 0
     assert report["cost"]["sph3d"]["n_particles"] > report["cost"]["axisym_matching"]["n_particles"]
+    # the short like-for-like run is timed as the median of repeated runs, which give the
+    # same records byte for byte (same inputs, same thread count)
+    matching = report["cost"]["axisym_matching"]
+    assert len(matching["wall_s_runs"]) == validate.TIMING_REPEATS >= 3
+    assert matching["wall_s"] == pytest.approx(float(np.median(matching["wall_s_runs"])))
+    first = (tmp_path / "runs" / "axisym_matching" / "gauges.csv").read_bytes()
+    for k in range(1, validate.TIMING_REPEATS):
+        again = tmp_path / "runs" / f"axisym_matching_timing{k}" / "gauges.csv"
+        assert again.read_bytes() == first
     assert all(c["pass"] == (abs(c["value"]) <= c["tolerance"]) for c in report["checks"]
                if not c["name"].startswith("cost") and "spread" not in c["name"])
     # the axisymmetric entry is the mean over its gauge directions, as recorded on disk

@@ -121,7 +121,7 @@ def report(ref, rows, standoffs, path):
                  f"{r['t_end'] * 1e6:g}", f"{r['wall_s']:.0f}", f"{r['energy_drift']:+.2e}"]
         for k in standoffs:
             g = r["gauges"][k]
-            cells += [f"{100 * g['peak_error']:+.2f} %; {100 * g['worst_peak_error']:+.2f} %",
+            cells += [f"{100 * g['peak_error']:+.2f} %; {100 * g['worst_peak_error']:+.3f} %",
                       f"{100 * g['arrival_error']:+.1f} %",
                       f"{100 * g['spread']:.1f} %"]
         lines.append("| " + " | ".join(cells) + " |")
