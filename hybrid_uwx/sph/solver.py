@@ -288,8 +288,9 @@ class SPHSolver:
         (1 + PAIR_SKIN) and keeps the lists; the step's second evaluation (``reuse``)
         takes them again, with the images moved with their sources, when no pair can have
         come into reach since: every particle's displacement plus the growth of its h
-        stays within the skin of its own support (``step_kernels.within_skin``).  Pairs beyond the support carry
-        zero kernel weight in every pair loop, so the lists only have to hold all pairs."""
+        stays within the skin of its own support (``step_kernels.within_skin``).  Pairs
+        beyond the support carry zero kernel weight in every pair loop, so the lists only
+        have to hold all pairs."""
         cfg = self.config
         dim = self.dim
         kept = self._pairs
