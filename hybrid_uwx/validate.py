@@ -74,7 +74,8 @@ class Mode:
 MODES = {"quick": Mode(axisym_dx=0.001, sph3d_dx=0.004),
          "full": Mode(axisym_dx=0.001, sph3d_dx=0.003)}
 
-# runs of the like-for-like axisymmetric case whose median wall time is its cost
+# runs of the like-for-like axisymmetric case whose median wall time is its cost (its
+# 4 mm run, 3 s, took 2.4-4.0 s in six runs on the idle two-core machine, 2026-12-17)
 TIMING_REPEATS = 3
 
 # relative tolerances (fractions) of the acceptance; cost ratio: a lower bound
@@ -216,9 +217,7 @@ def validate(mode_name="quick", out="runs/validate", quiet=True, log=print):
     for name, case_name, overrides in plan:
         log(f"validate: {name} ({case_name}, {overrides[0]}) ...")
         runs[name] = _sph_run(name, case_name, overrides + common, out, quiet)
-    # the like-for-like axisymmetric run lasts seconds and is timed to about +-20 % on an
-    # idle two-core machine (2.4-4.0 s measured for the 4 mm run; its 3D partner, 146 s,
-    # to about 2 %): its cost is the median of TIMING_REPEATS runs of the same case
+    # the like-for-like axisymmetric run's cost: the median of TIMING_REPEATS runs (docstring)
     name, case_name, overrides = plan[1]
     repeats = [runs[name][0]["wall_s"]]
     for k in range(1, TIMING_REPEATS):
