@@ -43,7 +43,8 @@ def config(case, dim, lo, hi, gravity=(0.0, 0.0, 0.0), **extra):
     g[:len(gravity)] = gravity
     return SPHConfig(dim=dim, domain_lo=lo3, domain_hi=hi3, h_over_dx=case["h_over_dx"],
                      alpha=case["alpha"], beta=case["beta"], delta=case["delta"],
-                     cfl=case["cfl"], gravity=g, shifting=case["shifting"],
+                     cfl=case["cfl"], time_scheme=case["time_scheme"], gravity=g,
+                     shifting=case["shifting"],
                      max_shift_fraction=case["max_shift"],
                      no_slip=case["wall_slip"] == "no-slip", **extra)
 

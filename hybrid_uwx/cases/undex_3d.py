@@ -98,6 +98,7 @@ def build(case):
     cfg = SPHConfig(dim=3, domain_lo=lo, domain_hi=np.full(3, half),
                     h_over_dx=case["h_over_dx"], alpha=case["alpha"], beta=case["beta"],
                     delta=case["delta"], cfl=case["cfl"], shifting=False,
+                    time_scheme=case["time_scheme"],
                     corrected_force=case["pressure_force"] == "corrected",
                     viscosity_form=case["viscosity_form"],
                     mirror_lo=(octant,) * 3, variable_h=case["variable_h"],

@@ -68,6 +68,7 @@ def build(case):
     cfg = SPHConfig(dim=2, domain_lo=lo, domain_hi=np.array([half, half, 0.0]),
                     h_over_dx=case["h_over_dx"], alpha=case["alpha"], beta=case["beta"],
                     delta=case["delta"], cfl=case["cfl"], shifting=False,
+                    time_scheme=case["time_scheme"],
                     corrected_force=case["pressure_force"] == "corrected",
                     viscosity_form=case["viscosity_form"],
                     mirror_lo=(True, half_space, False), variable_h=case["variable_h"],

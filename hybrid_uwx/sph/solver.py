@@ -18,6 +18,13 @@ Stormer-Verlet scheme as used by DualSPHysics; Monaghan 2005 for SPH):
   rho_{n+1} = rho_n + dt Drho_{n+1/2}; e_{n+1} = e_n + dt De_{n+1/2}.
 For a linear oscillator its update matrix has determinant one (no artificial growth or
 decay), and its order is checked by the acoustic-pulse convergence test.
+Or (``time_scheme = "rk4"``, the UNDEX cases' default) the classic four-stage Runge-Kutta
+scheme, as in the delta+-SPH papers (Antuono et al. 2012; Sun et al. 2017), on the same
+state (x, u, rho, e, h): four evaluations a step instead of two, fourth order in dt
+(``tests/test_time_integration.py``), and in the shock runs stable up to cfl 1.  There the
+two-stage scheme at cfl 0.3 is 0.3 points of the 3 mm peak away from a converged step, RK4
+at cfl 0.6 (the same number of evaluations) 0.13 points
+(``validation/undex_shock/RESULTS.md``).
 
 Time step (Monaghan 1992; Monaghan 2005): dt = min(cfl min_i h_i / (c_i + |u_i| + 0.6
 (alpha c_i + beta mu_i)), 0.25 min_i sqrt(h_i/|a_i|)), with each particle's own sound
@@ -46,9 +53,9 @@ other); the delta-SPH diffusion and the density gradient it uses are same-materi
 (see ``equations``), so no mass diffuses across an interface.
 
 Variable smoothing length (``variable_h``): Benz (1990), dh_i/dt = -(h_i/(d rho_i))
-drho_i/dt, integrated with the same predictor-corrector, the change per step capped at
-``max_h_change`` (physics.md 3.5); the neighbour search uses each particle's h.  In (r, z)
-h follows the volumetric density, h ~ rho^(-1/3).
+drho_i/dt, integrated with the other variables by the step's scheme, the change per step
+capped at ``max_h_change`` (physics.md 3.5); the neighbour search uses each particle's
+h.  In (r, z) h follows the volumetric density, h ~ rho^(-1/3).
 
 Coordinates: Cartesian (1D/2D/3D) or axisymmetric (``coordinates = "axisymmetric"``, 2D
 (r, z), particles are rings; the formulation and the axis treatment are in
@@ -135,6 +142,7 @@ class SPHConfig:
     axis_floor: float = 0.25
     corrected_force: bool = False
     viscosity_form: str = "monaghan"
+    time_scheme: str = "verlet"
 
     @property
     def axisymmetric(self):
@@ -208,6 +216,9 @@ class SPHSolver:
         self.materials = materials
         if config.viscosity_form not in ("monaghan", "bulk"):
             raise ValueError('viscosity_form must be "monaghan" or "bulk"')
+        if config.time_scheme not in ("verlet", "rk4"):
+            raise ValueError(f"time_scheme must be 'verlet' or 'rk4', got "
+                             f"{config.time_scheme!r}")
         if config.coordinates not in ("cartesian", "axisymmetric"):
             raise ValueError(f"coordinates must be 'cartesian' or 'axisymmetric', got "
                              f"{config.coordinates!r}")
@@ -227,6 +238,8 @@ class SPHSolver:
         self._stage1 = None
         self._pairs = None
         self._fields = None
+        # pairs in the lists of every evaluation so far (benchmarks)
+        self.pair_count_total = 0
         # free-surface indicator of the last evaluation (1 = interior), per particle
         self._indicator = np.ones(n)
         self._gravity = np.zeros(3)
@@ -358,6 +371,7 @@ class SPHSolver:
         gh = self.ghosts
         mirror3 = _pad3(self.mirror[gh])
         self.last_pair_count = int(offsets[-1])  # pairs of this evaluation (benchmarks)
+        self.pair_count_total += self.last_pair_count
         nf = fl.size
         fo = offsets[:nf + 1]
         go = offsets[nf:] - offsets[nf]
@@ -561,6 +575,9 @@ class SPHSolver:
         return float(min(dt_cv, dt_f))
 
     def advance(self, dt):
+        if self.config.time_scheme == "rk4":
+            self._advance_rk4(dt)
+            return
         s = self.state
         fl = self._sel
         r1 = self._first_stage()
@@ -595,12 +612,68 @@ class SPHSolver:
         if self.config.shifting:
             x[fl] += self._shift(r2)
         s.position[fl] = x[fl]
+        self._finish_step(dt)
+
+    def _finish_step(self, dt):
         if self.config.axisymmetric:
-            axisymmetric.reflect_at_axis(s.position, s.velocity)
+            axisymmetric.reflect_at_axis(self.state.position, self.state.velocity)
         self._wrap_periodic()
         self.time += dt
         self.step += 1
         self._reorder()
+
+    def _advance_rk4(self, dt):
+        """Classic RK4 on (x, u, rho, e, h): stages at t, t + dt/2 (twice) and t + dt,
+        weights 1/6, 1/3, 1/3, 1/6.  h moves by the weighted mean of the stage rates,
+        capped as in the two-stage scheme; shifting (when on) takes the first midpoint
+        stage's sums, as the two-stage scheme takes its midpoint's; wall ghosts keep the
+        values interpolated at the last stage (for output)."""
+        s = self.state
+        fl = self._sel
+        variable_h = self.config.variable_h
+        start = (s.position.copy(), s.velocity.copy(), s.density.copy(),
+                 s.internal_energy.copy(), s.smoothing_length.copy())
+        x0, v0, rho0, e0, h0 = start
+        rates = self._first_stage()
+        stage_velocity = v0[fl]
+        sums = [np.zeros_like(a[fl]) for a in start]
+        shift_rates = None
+        for fraction, weight in ((0.5, 1.0), (0.5, 2.0), (1.0, 2.0), (None, 1.0)):
+            increments = [stage_velocity, rates["dv"], rates["drho"], rates["de"],
+                          rates["dh"] if variable_h else None]
+            for total, inc in zip(sums, increments):
+                if inc is not None:
+                    total += weight * inc
+            if fraction is None:
+                break
+            step = fraction * dt
+            x, v, rho, e, h = (a.copy() for a in start)
+            x[fl] += step * stage_velocity
+            v[fl] += step * rates["dv"]
+            rho[fl] += step * rates["drho"]
+            e[fl] += step * rates["de"]
+            if variable_h:
+                h[fl] = self._new_smoothing_length(h0[fl], rates["dh"], step)
+            stage_velocity = v[fl]
+            want_shift = self.config.shifting and shift_rates is None
+            rates = self._evaluate(x, v, rho, e, h, want_shift=want_shift, reuse=True)
+            if want_shift:
+                shift_rates = rates
+            gh = self.ghosts
+            s.velocity[gh] = v[gh]
+            s.density[gh] = rho[gh]
+            s.internal_energy[gh] = e[gh]
+        sixth = dt / 6.0
+        s.position[fl] = x0[fl] + sixth * sums[0]
+        s.velocity[fl] = v0[fl] + sixth * sums[1]
+        s.density[fl] = rho0[fl] + sixth * sums[2]
+        s.internal_energy[fl] = e0[fl] + sixth * sums[3]
+        if variable_h:
+            s.smoothing_length[fl] = self._new_smoothing_length(h0[fl], sums[4] / 6.0, dt)
+        s.pressure[:] = rates["p"]
+        if shift_rates is not None:
+            s.position[fl] += self._shift(shift_rates)
+        self._finish_step(dt)
 
     def _wrap_periodic(self):
         """Bring particles that crossed a periodic face back into [lo, hi)."""

@@ -155,7 +155,8 @@ def test_sph_converges_to_the_1d_reference(tmp_path):
     assert errors[1] < errors[0]
     for r in rows:
         for g in r["gauges"].values():
-            assert abs(g["peak_error"]) < PEAK_TOLERANCE[r["dx"]]
+            # every gauge, not only the direction mean
+            assert abs(g["worst_peak_error"]) < PEAK_TOLERANCE[r["dx"]]
             assert abs(g["arrival_error"]) < 0.03
             assert g["spread"] < 0.03
         assert abs(r["energy_drift"]) < 0.01
