@@ -66,8 +66,8 @@ class Mode:
 
 
 # full: the 3D octant at 3 mm (0.21 M particles, 7.3 min here on two threads, the whole
-# mode 13.5 min; the paper's 2 mm, 0.70 M particles, took 29 min to 150 us, so about
-# 37 min to 190 us); its runs checkpoint every 5 min and a new call resumes them.
+# mode 12.9 min; the paper's 2 mm, 0.70 M particles, took 30 min to 150 us, so about
+# 38 min to 190 us); its runs checkpoint every 5 min and a new call resumes them.
 # quick: the same 1 mm axisymmetric run as full (the acceptance spacing of the 1D
 # comparison), the like-for-like pair at 4 mm (the cost ratio grows as 1/dx, as the 3D
 # count over the ring count: at 5 mm it was 41-42 here, below the 50 of the acceptance)

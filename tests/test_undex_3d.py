@@ -16,8 +16,9 @@ Bounds and where they come from:
 * the x, y, z gauges are equivalent under the lattice's symmetry (equal to round-off), and
   the diagonal gauge within the issue's 3 % (sphericity);
 * peak: the issue's 20 % at 4 mm and 15 % at 3 mm are one linear law, 5 % per mm of dx,
-  i.e. 25 % at 5 mm.  Measured with the case's h = 1.0 dx: -22.1 % (axes) and -20.6 %
-  (diagonal) against 198.3 MPa; at h = 1.3 dx it was -28.5 % (an expected failure then).
+  i.e. 25 % at 5 mm.  Measured with the case's h = 1.0 dx and RK4 at cfl 0.6: -22.3 %
+  (axes) and -20.5 % (diagonal) against 198.3 MPa (-22.1 and -20.6 % with the two-stage
+  scheme at cfl 0.3); at h = 1.3 dx it was -28.5 % (an expected failure then).
 """
 import json
 

@@ -21,10 +21,10 @@ decay), and its order is checked by the acoustic-pulse convergence test.
 Or (``time_scheme = "rk4"``, the UNDEX cases' default) the classic four-stage Runge-Kutta
 scheme, as in the delta+-SPH papers (Antuono et al. 2012; Sun et al. 2017), on the same
 state (x, u, rho, e, h): four evaluations a step instead of two, fourth order in dt
-(``tests/test_time_integration.py``), and in the shock runs stable up to cfl 1.  There the
-two-stage scheme at cfl 0.3 is 0.3 points of the 3 mm peak away from a converged step, RK4
-at cfl 0.6 (the same number of evaluations) 0.13 points
-(``validation/undex_shock/RESULTS.md``).
+(``tests/test_time_integration.py``), and in the shock runs stable up to cfl 1.  There
+(3D octant, 3 mm, 9 r0) the two-stage scheme at cfl 0.3 reads the peak 0.28 points below
+its converged-step value, RK4 at cfl 0.6 (the same number of evaluations) 0.04 points
+above it (``validation/undex_shock/RESULTS.md``).
 
 Time step (Monaghan 1992; Monaghan 2005): dt = min(cfl min_i h_i / (c_i + |u_i| + 0.6
 (alpha c_i + beta mu_i)), 0.25 min_i sqrt(h_i/|a_i|)), with each particle's own sound

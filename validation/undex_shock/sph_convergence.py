@@ -8,7 +8,8 @@ R/r0 = 7 and 9).
 Each dx runs through the driver into DIR/dx<mm> (an existing finished run is reused), with
 the ball-shaped water of diameter --size (same gauges, half the particles of the cube) and
 a sponge; the 1D reference runs at 0.1 mm cells.  Writes ``sph_convergence.png`` and
-``SPH_CONVERGENCE.md`` beside this file.  Acceptance (the issue): peak within 20 % of the
+the generated table of ``SPH_CONVERGENCE.md`` beside this file (or into --report-dir; the
+slow test writes into its temporary folder).  Acceptance (the issue): peak within 20 % of the
 1D reference at 4 mm and 15 % at 3 mm, falling with dx; arrival within 3 %; the four
 gauges of one R/r0 within 3 %.  As a slow test: ``python -m pytest -m slow`` on this file.
 """
@@ -139,18 +140,24 @@ def main(argv=None):
     parser.add_argument("--size", type=float, default=0.42)
     parser.add_argument("--sponge", type=float, default=0.03)
     parser.add_argument("--t-end", type=float, default=8.0e-5)
+    parser.add_argument("--report-dir", default=str(HERE),
+                        help="folder of SPH_CONVERGENCE.md and sph_convergence.png")
     args = parser.parse_args(argv)
     standoffs = tuple(float(v) for v in args.standoffs.split(",") if v)
     ref, rows = study(args.dx, args.runs, standoffs, args.size, args.sponge, args.t_end)
-    figure(ref, rows, standoffs, HERE / "sph_convergence.png")
-    report(ref, rows, standoffs, HERE / "SPH_CONVERGENCE.md")
-    print((HERE / "SPH_CONVERGENCE.md").read_text())
+    folder = pathlib.Path(args.report_dir)
+    figure(ref, rows, standoffs, folder / "sph_convergence.png")
+    report(ref, rows, standoffs, folder / "SPH_CONVERGENCE.md")
+    print((folder / "SPH_CONVERGENCE.md").read_text())
     return ref, rows
 
 
 @pytest.mark.slow
 def test_sph_converges_to_the_1d_reference(tmp_path):
-    ref, rows = main(["--dx", "0.004", "0.003", "--runs", str(tmp_path)])
+    # the study of record (SPH_CONVERGENCE.md): 0.44 m ball, 40 mm sponge, to 95 us
+    ref, rows = main(["--dx", "0.004", "0.003", "--size", "0.44", "--sponge", "0.04",
+                      "--t-end", "9.5e-5", "--runs", str(tmp_path),
+                      "--report-dir", str(tmp_path)])
     errors = [abs(r["gauges"][7.0]["peak_error"]) for r in rows]
     assert errors[1] < errors[0]
     for r in rows:
