@@ -1,6 +1,6 @@
 """Coarse 3D SPH UNDEX (dx = 5 mm, octant with symmetry planes) against the independent 1D
-spherical reference, in the default suite (the run: 10.6 s for 17 172 particles on the
-2 idle cores, 2026-12-15; the issue's limit is 3 min).
+spherical reference, in the default suite (the run: 11.6 s for 17 172 particles on the
+2 idle cores, 2026-12-17, RK4 at cfl 0.6; the issue's limit is 3 min).
 
 To fit the time, the water is the ball of diameter 0.32 m (the case's 'ball' domain, 17k
 particles) with a 15 mm sponge, and only the R/r0 = 7 gauges (x, y, z, diagonal) are
