@@ -38,6 +38,8 @@ HERE = pathlib.Path(__file__).resolve().parent
 CHARGE_MASS = 0.04
 AXES = ("x", "y", "z", "d")
 PEAK_TOLERANCE = {0.004: 0.20, 0.003: 0.15}
+# detonation energy of the octant's charge: JWL E0 = 7.0e9 J/m^3 over 1630 kg/m^3, times its mass (J)
+EXPLOSIVE_ENERGY = 0.125 * CHARGE_MASS * 7.0e9 / 1630.0
 
 
 def sph_run(dx, runs, standoffs, size, sponge, t_end):
@@ -62,11 +64,11 @@ def study(dxs, runs, standoffs, size, sponge, t_end):
     for dx in dxs:
         summary, times, table = sph_run(dx, runs, standoffs, size, sponge, t_end)
         c = summary["conservation"]
-        explosive = 0.125 * CHARGE_MASS * 7.0e9 / 1630.0
         row = {"dx": dx, "particles": summary["n_particles"], "steps": summary["n_steps"],
                "wall_s": summary["wall_s"], "times": times, "table": table,
                "t_end": summary["t_end"],
-               "energy_drift": (c["final"]["energy"] - c["initial"]["energy"]) / explosive,
+               "energy_drift": (c["final"]["energy"] - c["initial"]["energy"])
+               / EXPLOSIVE_ENERGY,
                "mass_error": c["mass_rel_error"], "gauges": {}}
         for k in standoffs:
             g = {a: summary["gauges"][f"{a}_{k:g}r0"] for a in AXES}
@@ -166,7 +168,13 @@ def test_sph_converges_to_the_1d_reference(tmp_path):
             assert abs(g["worst_peak_error"]) < PEAK_TOLERANCE[r["dx"]]
             assert abs(g["arrival_error"]) < 0.03
             assert g["spread"] < 0.03
-        assert abs(r["energy_drift"]) < 0.01
+    # energy until the front reaches the sponge (at about 85 us): the same cases to 80 us
+    # (at 95 us the total includes what the sponge has absorbed, 1.3-1.6 %)
+    for dx in (0.004, 0.003):
+        summary, _, _ = sph_run(dx, tmp_path / "to_80us", (7.0, 9.0), 0.44, 0.04, 8.0e-5)
+        c = summary["conservation"]
+        assert abs(c["final"]["energy"] - c["initial"]["energy"]) < 0.01 * EXPLOSIVE_ENERGY
+        assert c["mass_rel_error"] < 1e-14
 
 
 if __name__ == "__main__":
