@@ -659,10 +659,10 @@ class SPHSolver:
             rates = self._evaluate(x, v, rho, e, h, want_shift=want_shift, reuse=True)
             if want_shift:
                 shift_rates = rates
-            gh = self.ghosts
-            s.velocity[gh] = v[gh]
-            s.density[gh] = rho[gh]
-            s.internal_energy[gh] = e[gh]
+        gh = self.ghosts
+        s.velocity[gh] = v[gh]
+        s.density[gh] = rho[gh]
+        s.internal_energy[gh] = e[gh]
         sixth = dt / 6.0
         s.position[fl] = x0[fl] + sixth * sums[0]
         s.velocity[fl] = v0[fl] + sixth * sums[1]
