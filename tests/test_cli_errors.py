@@ -82,6 +82,13 @@ def _rows(tmp):
          ["'dx'", "0.012", "coarse"]),
         ("charge-fills-domain", ["run", "undex-3d", "--set", "charge_mass=20", "--set", "dx=0.02",
                                  "--out", out], ["'size'"]),
+        ("far-field-band-outside", ["run", "undex-far-fv", "--set", "geometry=octant3d",
+                                    "--set", "fine_band_lo_over_r0=3", "--set",
+                                    "fine_band_hi_over_r0=13", "--out", out],
+         ["'fine_band_hi_over_r0'", "13", "outer_radius_over_r0"]),
+        ("far-field-no-gauge", ["run", "undex-far-fv", "--set", "geometry=spherical1d",
+                                "--set", "outer_radius_over_r0=6", "--out", out],
+         ["'outer_radius_over_r0'", "6", "exceed 7"]),
         # --- case files
         ("toml-unknown-key", ["run", toml("unknown-key.toml", 'case = "periodic-box"\nfoo = 1\n')],
          ["'foo'"]),

@@ -6,6 +6,7 @@ from hybrid_uwx.eos import (IDEAL_GAS, MIE_GRUNEISEN, STIFFENED_GAS, ideal_gas_p
                             stiffened_gas_params)
 from hybrid_uwx.eos.core import mie_gruneisen_params
 from hybrid_uwx.fv import Boundary, FVSolver, box_mesh, line_mesh
+from hybrid_uwx.fv.mesh import StructuredMesh, focused_edges
 
 MESHES = {
     "planar1d": lambda: line_mesh(0.0, 1.0, 40),
@@ -18,6 +19,11 @@ MESHES = {
     "axisymmetric_stretched": lambda: box_mesh([(0, 1), (-1, 1)], [16, 20],
                                                geometry="axisymmetric", ratios=[1.1, 0.97]),
     "planar3d": lambda: box_mesh([(0, 1), (0, 1), (0, 1)], [8, 9, 10]),
+    "planar3d_focused": lambda: StructuredMesh(
+        "planar", [focused_edges(0.0, 1.0, 0.3, 0.6, 0.05, 1.2)] * 3),
+    "axisymmetric_focused": lambda: StructuredMesh(
+        "axisymmetric", [focused_edges(0.0, 1.0, 0.2, 0.5, 0.04, 1.1),
+                         focused_edges(-1.0, 1.0, -0.3, 0.3, 0.05, 1.15)]),
 }
 MATERIALS = {
     "stiffened_water": (STIFFENED_GAS, stiffened_gas_params(), 1000.0, 1.0e5),
@@ -50,6 +56,30 @@ def test_uniform_state_at_rest_stays_exactly_at_rest(mesh_name, material):
     after = solver.get_state()["U"]
     assert np.array_equal(mesh.interior(after), mesh.interior(before))
     assert np.all(solver.fields()["velocity"] == 0.0)
+
+
+@pytest.mark.parametrize("lo, hi, fine_lo, fine_hi, dx, growth", [
+    (0.0, 1.0, 0.3, 0.6, 0.05, 1.2),
+    (0.0, 0.1533, 0.0487, 0.1046, 0.1533 / 77, 1.05),
+    (-1.0, 2.0, -0.37, 1.41, 0.013, 1.03),
+    (0.0, 1.0, 0.0, 0.5, 0.1, 1.1),   # band at the low end: one graded side
+])
+def test_focused_edges_keep_the_uniform_cells_on_the_band_and_grade_outside(
+        lo, hi, fine_lo, fine_hi, dx, growth):
+    """Band cells are exactly the uniform grid's cells of width dx from lo; the grid spans
+    [lo, hi]; outside the band the widths change by at most ``growth`` per cell."""
+    edges = focused_edges(lo, hi, fine_lo, fine_hi, dx, growth)
+    widths = np.diff(edges)
+    assert edges[0] == lo and edges[-1] == hi and np.all(widths > 0.0)
+    uniform = lo + dx * np.arange(int((hi - lo) / dx) + 1)
+    inside = edges[(edges >= fine_lo - dx) & (edges <= fine_hi + dx)]
+    on_band = np.min(np.abs(inside[:, None] - uniform[None, :]), axis=1)
+    assert np.all(on_band <= 1e-12 * (hi - lo))
+    band = widths[(edges[:-1] >= fine_lo - dx) & (edges[1:] <= fine_hi + dx)]
+    assert band.size >= int((fine_hi - fine_lo) / dx)
+    assert np.allclose(band, dx, rtol=1e-9)
+    ratio = widths[1:] / widths[:-1]
+    assert np.all(ratio <= growth * (1 + 1e-9)) and np.all(ratio >= 1 / growth * (1 - 1e-9))
 
 
 def _simple_wave(x, t, rho_a, gamma, amplitude, centre, width):

@@ -8,6 +8,7 @@ meridian-area weights, h_q the median h of the fluid particles: the same sum wri
 without any of the probe's shortcuts.
 """
 import numpy as np
+import pytest
 from scipy.spatial import cKDTree
 
 from hybrid_uwx.io.case import load_case
@@ -46,3 +47,50 @@ def test_probe_equals_a_brute_force_shepard_sum_with_mirror_images():
                            for r, hj in zip(distance[inside], source_h[j])]) * source_area[j]
         np.testing.assert_allclose(value, np.sum(weight * source_p[j]) / np.sum(weight),
                                    rtol=1e-12)
+
+
+@pytest.mark.parametrize("geometry", ["spherical", "axisymmetric", "planar2d", "planar3d"])
+def test_fv_probe_is_multilinear_in_the_cell_centres_of_the_whole_grid(geometry):
+    """The FV probe reads only the cells around each point; it must equal scipy's
+    multilinear interpolation over the pressure of every cell, clamped to the mesh."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    from hybrid_uwx.eos import STIFFENED_GAS, stiffened_gas_params
+    from hybrid_uwx.fv import FVSolver, box_mesh, line_mesh
+    from hybrid_uwx.fv.mesh import StructuredMesh, focused_edges
+
+    rng = np.random.default_rng(7)
+    if geometry == "spherical":
+        mesh = line_mesh(0.0, 1.0, 30, geometry="spherical", ratio=1.03)
+    elif geometry == "axisymmetric":
+        mesh = box_mesh([(0.0, 1.0), (-1.0, 1.0)], [13, 17], geometry="axisymmetric",
+                        ratios=[1.05, 0.98])
+    elif geometry == "planar2d":
+        mesh = box_mesh([(0.0, 1.0), (0.0, 2.0)], [11, 9])
+    else:
+        mesh = StructuredMesh("planar", [focused_edges(0.0, 1.0, 0.3, 0.6, 0.05, 1.2)] * 3)
+    n = mesh.n_cells
+    kind, params = STIFFENED_GAS, stiffened_gas_params()
+    rho = 1000.0 * (1.0 + 0.01 * rng.random(n))
+    vel = np.zeros((n, 3))
+    vel[:, :mesh.ndim] = rng.normal(0.0, 5.0, (n, mesh.ndim))
+    p = 1e5 + 1e7 * rng.random(n)
+    solver = FVSolver(mesh, kind, params, rho, vel[:, :mesh.ndim], p)
+    points = rng.uniform(-0.2, 2.2, (40, 3))
+    points[:4] = 0.0
+    points[4, :] = [1.0, 2.0, 1.0]
+    if geometry == "spherical":
+        coords = np.linalg.norm(points, axis=1)[:, None]
+    elif geometry == "axisymmetric":
+        coords = np.stack([np.hypot(points[:, 0], points[:, 2]), points[:, 1]], axis=1)
+    else:
+        coords = points[:, :mesh.ndim]
+    grids = [mesh.centres[d][mesh.lo[d]:mesh.hi[d]] for d in range(mesh.ndim)]
+    coords = np.stack([np.clip(coords[:, d], grids[d][0], grids[d][-1])
+                       for d in range(mesh.ndim)], axis=1)
+    _, _, p_all, _ = solver.primitive_fields()
+    if mesh.ndim == 1:
+        expected = np.interp(coords[:, 0], grids[0], p_all)
+    else:
+        expected = RegularGridInterpolator(grids, p_all.reshape(mesh.shape[:mesh.ndim]))(coords)
+    np.testing.assert_allclose(solver.probe(points), expected, rtol=1e-13, atol=0.0)

@@ -6,10 +6,33 @@ from ..fv.undex import CHARGE_RADIUS, make_undex_far_field, profile_from_spheric
 from ..io.shock_metrics import shock_metrics
 
 
+# the largest coordinate of the innermost gauge (7 r0) along the grid's axis or diagonal
+_INNER_GAUGE_REACH = {"spherical1d": 7.0, "axisym": 7.0 / 2 ** 0.5, "octant3d": 7.0 / 3 ** 0.5}
+
+
+def _fine_band(case):
+    lo, hi = case["fine_band_lo_over_r0"], case["fine_band_hi_over_r0"]
+    return None if lo == 0.0 and hi == 0.0 else (lo * CHARGE_RADIUS, hi * CHARGE_RADIUS)
+
+
 def check(case):
-    if case["outer_radius_over_r0"] * CHARGE_RADIUS / case["dx"] < 20:
+    outer = case["outer_radius_over_r0"]
+    if outer * CHARGE_RADIUS / case["dx"] < 20:
         raise UserError(f"parameter 'dx' = {case['dx']:g} is too coarse: the far field needs at "
                         "least 20 cells along its radius")
+    reach = _INNER_GAUGE_REACH[case["geometry"]]
+    if outer <= reach:
+        raise UserError(f"parameter 'outer_radius_over_r0' = {outer:g} leaves every gauge "
+                        f"outside the {case['geometry']} grid: it must exceed {reach:.3g}")
+    lo, hi = case["fine_band_lo_over_r0"], case["fine_band_hi_over_r0"]
+    if _fine_band(case) is not None:
+        if case["geometry"] == "spherical1d":
+            raise UserError("parameters 'fine_band_lo_over_r0' / 'fine_band_hi_over_r0' apply "
+                            "to the axisym and octant3d grids only: leave them 0 for spherical1d")
+        if not lo < hi <= outer:
+            raise UserError(f"parameters 'fine_band_lo_over_r0' = {lo:g} and "
+                            f"'fine_band_hi_over_r0' = {hi:g} must satisfy lo < hi <= "
+                            f"outer_radius_over_r0 = {outer:g}")
 
 
 def build(case):
@@ -17,7 +40,8 @@ def build(case):
     far = make_undex_far_field(case["geometry"], None, case["dx"], initial_profile=profile,
                                outer_radius=case["outer_radius_over_r0"] * CHARGE_RADIUS,
                                t_start=t_start, cfl=case["cfl"],
-                               subdivisions=case["initial_subcells"])
+                               subdivisions=case["initial_subcells"],
+                               fine_band=_fine_band(case), growth=case["grid_growth"])
     gauges = {name: tuple(float(v) for v in point) for name, point in zip(far.gauge_names, far.gauge_points)}
     return far.solver, gauges
 

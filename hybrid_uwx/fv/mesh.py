@@ -44,6 +44,50 @@ def stretched_edges(lo, hi, n, ratio):
     return edges
 
 
+def _graded_widths(length, dx, growth):
+    """Widths dx q, dx q^2, ..., dx q^M summing to ``length`` exactly: M is the fewest cells
+    that reach it at the ratio ``growth``; q (at most ``growth``) is the root found by
+    scipy's brentq."""
+    from scipy.optimize import brentq
+
+    def reach(q, m):
+        return dx * np.sum(q ** np.arange(1, m + 1))
+
+    m = 1
+    while reach(growth, m) < length:
+        m += 1
+    q = brentq(lambda q: reach(q, m) - length, 0.05, growth, xtol=1e-15)
+    widths = dx * q ** np.arange(1, m + 1)
+    return widths * (length / widths.sum())
+
+
+def focused_edges(lo, hi, fine_lo, fine_hi, dx, growth=1.05):
+    """Edges on [lo, hi] with cells of width dx on the band [fine_lo, fine_hi] and widths
+    growing geometrically (ratio at most ``growth`` per cell) from it towards both ends.
+
+    The band is widened to whole multiples of dx from lo, so its cells coincide with those of
+    the uniform grid of spacing dx that starts at lo (same spacing and same grid phase)."""
+    if not (lo <= fine_lo < fine_hi <= hi) or dx <= 0.0 or growth < 1.0:
+        raise ValueError("focused_edges needs lo <= fine_lo < fine_hi <= hi, dx > 0 and "
+                         "growth >= 1")
+    k_lo = int(np.floor((fine_lo - lo) / dx + 1e-9))
+    k_hi = int(np.ceil((fine_hi - lo) / dx - 1e-9))
+    k_hi = min(k_hi, int(np.floor((hi - lo) / dx + 1e-9)))
+    band = lo + dx * np.arange(k_lo, k_hi + 1)
+    inner = band[0] - lo
+    outer = hi - band[-1]
+    parts = []
+    if inner > 1e-12 * dx:
+        parts.append(band[0] - np.cumsum(_graded_widths(inner, dx, growth))[::-1])
+        parts[-1][0] = lo
+    parts.append(band)
+    if outer > 1e-12 * dx:
+        tail = band[-1] + np.cumsum(_graded_widths(outer, dx, growth))
+        tail[-1] = hi
+        parts.append(tail)
+    return np.concatenate(parts)
+
+
 def _with_ghosts(edges):
     """Extend an edge array by NG mirrored cells at each end (widths copied outward)."""
     w_lo = edges[1:NG + 1] - edges[:NG]

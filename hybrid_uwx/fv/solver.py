@@ -312,14 +312,43 @@ class FVSolver:
             coords = np.stack([np.hypot(pts[:, 0], pts[:, 2]), pts[:, 1]], axis=1)
         else:
             coords = pts[:, :m.ndim]
-        _, _, p, _ = self.primitive_fields()
         grids = [m.centres[d][m.lo[d]:m.hi[d]] for d in range(m.ndim)]
         coords = np.stack([np.clip(coords[:, d], grids[d][0], grids[d][-1])
                            for d in range(m.ndim)], axis=1)
-        if m.ndim == 1:
-            return np.interp(coords[:, 0], grids[0], p)
-        values = p.reshape(m.shape[:m.ndim])
-        return RegularGridInterpolator(grids, values)(coords)
+        out = np.empty(len(coords))
+        for g, point in enumerate(coords):
+            # the pressure of the 2^ndim cells around the point only (a probe every step
+            # must not cost a pass over the grid), then multilinear in the cell centres
+            box = []
+            for d in range(m.ndim):
+                i = int(np.clip(np.searchsorted(grids[d], point[d]) - 1, 0,
+                                max(len(grids[d]) - 2, 0)))
+                box.append(slice(i, min(i + 2, len(grids[d]))))
+            index = tuple(slice(b.start + m.lo[d], b.stop + m.lo[d])
+                          for d, b in enumerate(box))
+            index += tuple(slice(0, 1) for _ in range(3 - m.ndim))
+            cells = self.U[(slice(None),) + index].reshape(self.nvar, -1)
+            rho = cells[0]
+            kin = np.zeros_like(rho)
+            for d in range(self.ndim):
+                kin += (cells[1 + d] / rho) ** 2
+            e = cells[self.ndim + 1] / rho - 0.5 * kin
+            values = pressure_array(self.kind, self.params, rho, e).reshape(
+                [b.stop - b.start for b in box])
+            sub = [grids[d][box[d]] for d in range(m.ndim)]
+            if any(len(x) < 2 for x in sub):  # a single cell along an axis
+                keep = [d for d in range(m.ndim) if len(sub[d]) > 1]
+                values = values.reshape([len(sub[d]) for d in keep])
+                if not keep:
+                    out[g] = float(values)
+                    continue
+                sub = [sub[d] for d in keep]
+                point = point[keep]
+            if len(sub) == 1:
+                out[g] = np.interp(point[0], sub[0], values)
+            else:
+                out[g] = RegularGridInterpolator(sub, values)(point[None, :])[0]
+        return out
 
     def health(self):
         return primitive_health(*self.primitive_fields(), self.params[-1],

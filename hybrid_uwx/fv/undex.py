@@ -33,7 +33,7 @@ import numpy as np
 from hybrid_uwx.eos.materials import AMBIENT_PRESSURE, ambient_state, water_mie_gruneisen
 
 from .boundary import Boundary
-from .mesh import box_mesh, line_mesh
+from .mesh import StructuredMesh, focused_edges, uniform_edges
 from .solver import FVSolver
 
 CHARGE_RADIUS = 0.01803  # m, 0.04 kg TNT at 1630 kg/m^3 (physics.md 1.3)
@@ -235,43 +235,58 @@ class UndexFarField:
 def make_undex_far_field(geometry, start_radius, dx, initial_profile=None, outer_radius=None,
                          material=None, p_ambient=AMBIENT_PRESSURE, t_start=0.0, cfl=0.5,
                          limiter="mc", charge_radius=CHARGE_RADIUS, subdivisions=16,
-                         time_scheme="rk2"):
+                         time_scheme="rk2", fine_band=None, growth=1.05):
     """FV far field in ``geometry`` ("spherical1d", "axisym", "octant3d") with spacing dx [m].
 
     initial_profile : callable r -> (rho, u_r, p); default ``profile_from_spherical1d`` (the
         1D Lagrangian TNT reference remapped when its shock is at ``start_radius``).
-    outer_radius : default 1.25 * 9 r0 (just beyond the outer gauge).
+    outer_radius : default 1.25 * 9 r0 (just beyond the outer gauge); multi-D grids also take
+        one extent per axis.
     material : (kind, params) of the water; default Mie-Gruneisen.
     subdivisions : sub-cells per axis of the cell means of the initial state in the cells a
         front crosses (``cell_average_state``); 0 samples the profile at the cell centres.
     time_scheme : "rk2" (unsplit) or "hancock" (split), as in ``FVSolver``.
+    fine_band : None (uniform cells of about dx), or for multi-D grids (lo, hi) [m], or one
+        (lo, hi) per axis: cells of width dx on [lo, hi], growing by at most ``growth`` per
+        cell outside it (``mesh.focused_edges``).  A grid fine only where the gauges of one
+        direction sit costs a fraction of a uniform one; the band's cells coincide with those
+        of the uniform grid of spacing dx that starts at 0.
+    Gauges that fall outside the grid are left out.
     """
     kind, params = material or water_mie_gruneisen()
     if initial_profile is None:
         initial_profile, t_start = profile_from_spherical1d(start_radius)
     radius = outer_radius or 1.25 * GAUGE_RATIOS[-1] * charge_radius
-    n = int(round(radius / dx))
     rho_a, e_a = ambient_state(kind, params, p_ambient)
     far = Boundary("nonreflecting", state=(rho_a, (0.0, 0.0, 0.0), p_ambient))
     sym = Boundary("symmetry")
     gauge_r = np.array(GAUGE_RATIOS) * charge_radius
+    ndim = {"spherical1d": 1, "axisym": 2, "octant3d": 3}.get(geometry)
+    if ndim is None:
+        raise ValueError("geometry must be spherical1d, axisym or octant3d")
+    extent = np.broadcast_to(np.asarray(radius, dtype=float), (ndim,))
+    if fine_band is None:
+        edges = [uniform_edges(0.0, e, int(round(e / dx))) for e in extent]
+    else:
+        if ndim == 1:
+            raise ValueError("fine_band is for the multi-D grids")
+        bands = np.broadcast_to(np.asarray(fine_band, dtype=float), (ndim, 2))
+        edges = [focused_edges(0.0, e, b[0], b[1], dx, growth) for e, b in zip(extent, bands)]
     if geometry == "spherical1d":
-        mesh = line_mesh(0.0, radius, n, geometry="spherical")
+        mesh = StructuredMesh("spherical", edges)
         bcs = {(0, 0): sym, (0, 1): far}
         dirs = {"radius": np.array([1.0, 0.0, 0.0])}
     elif geometry == "axisym":
-        mesh = box_mesh([(0.0, radius)] * 2, [n, n], geometry="axisymmetric")
+        mesh = StructuredMesh("axisymmetric", edges)
         bcs = {(0, 0): sym, (0, 1): far, (1, 0): sym, (1, 1): far}
         # positions are (r, z, 0): the meridian diagonal and the symmetry axis
         dirs = {"diagonal": np.array([1.0, 1.0, 0.0]) / np.sqrt(2.0),
                 "axis": np.array([0.0, 1.0, 0.0])}
-    elif geometry == "octant3d":
-        mesh = box_mesh([(0.0, radius)] * 3, [n, n, n])
+    else:
+        mesh = StructuredMesh("planar", edges)
         bcs = {(a, 0): sym for a in range(3)}
         bcs.update({(a, 1): far for a in range(3)})
         dirs = {"diagonal": np.ones(3) / np.sqrt(3.0), "axis": np.array([1.0, 0.0, 0.0])}
-    else:
-        raise ValueError("geometry must be spherical1d, axisym or octant3d")
     if subdivisions:
         rho, vel, p = cell_average_state(mesh, initial_profile, kind, params, subdivisions)
     else:  # point values at the cell centres
@@ -285,6 +300,8 @@ def make_undex_far_field(geometry, start_radius, dx, initial_profile=None, outer
     names, points, radii = [], [], []
     for ratio, rg in zip(GAUGE_RATIOS, gauge_r):
         for dname, d in dirs.items():
+            if np.any(rg * d[:ndim] > extent):  # outside the grid
+                continue
             names.append(f"{ratio:g}r0_{dname}")
             points.append(rg * d)
             radii.append(rg)

@@ -76,6 +76,68 @@ def compare(geometry, dx, profile, t_start, domain, log):
     return rows, info, (multi, same_dt)
 
 
+# Octant runs on grids fine only around one gauge (``--focused-octant3d``), in r0: the
+# remap radius (a parameter of the case: the shock structure forgets it within a few cells,
+# DIAGNOSIS.md), the band of cells of width dx and the extent of each axis, the end time.
+FOCUSED = {
+    ("7r0", "diagonal"): {"remap_r0": 6.0, "band_r0": [(3.2, 4.35)] * 3,
+                          "extent_r0": [5.0] * 3, "t_end": 57e-6},
+    ("9r0", "diagonal"): {"remap_r0": 8.0, "band_r0": [(4.3, 5.5)] * 3,
+                          "extent_r0": [6.3] * 3, "t_end": 78e-6},
+    ("7r0", "axis"): {"remap_r0": 6.0, "band_r0": [(5.7, 7.4), (0.0, 0.8), (0.0, 0.8)],
+                      "extent_r0": [8.0, 2.5, 2.5], "t_end": 57e-6},
+    ("9r0", "axis"): {"remap_r0": 8.0, "band_r0": [(7.7, 9.4), (0.0, 0.8), (0.0, 0.8)],
+                      "extent_r0": [10.0, 2.5, 2.5], "t_end": 78e-6},
+}
+GROWTH = 1.05
+
+
+def compare_focused(dx, gauge, direction, log, profiles):
+    """One octant gauge on a grid of cells of width dx around that gauge only (FOCUSED).
+
+    Outside the band along each axis the cells grow by at most 5 % per cell, towards the
+    centre and to the outer faces; gauges outside the grid or in its coarse cells are not
+    read.  The 1D partners start from the same remap and run on uniform cells of the same
+    width and phase (outer radius a whole number of cells beyond 11.25 r0).  No wave
+    reflected at the octant's outer faces reaches the gauge G before the shock: a boundary
+    point Q reflects when the shock reaches |Q|, and |Q| + |Q - G| > |G| (the margin is at
+    least 1.2 r0 for every run here)."""
+    spec = FOCUSED[(gauge, direction)]
+    if spec["remap_r0"] not in profiles:
+        profiles[spec["remap_r0"]] = profile_from_spherical1d(spec["remap_r0"] * CHARGE_RADIUS)
+    profile, t_start = profiles[spec["remap_r0"]]
+    extent = [np.ceil(e * CHARGE_RADIUS / dx - 1e-9) * dx for e in spec["extent_r0"]]
+    band = [(a * CHARGE_RADIUS, b * CHARGE_RADIUS) for a, b in spec["band_r0"]]
+    wall = time.perf_counter()
+    far = make_undex_far_field("octant3d", None, dx, initial_profile=profile,
+                               t_start=t_start, outer_radius=extent, cfl=CFL,
+                               fine_band=band, growth=GROWTH)
+    times, samples = far.run(spec["t_end"])
+    wall = time.perf_counter() - wall
+    assert far.solver.health() is None, far.solver.health()
+    p, t = far.gauge_metrics()[f"{gauge}_{direction}"]
+    outer_1d = np.ceil(FULL["outer_r0"] * CHARGE_RADIUS / dx - 1e-9) * dx
+    ref, wall_1d = {}, 0.0
+    for cfl in (CFL / 3, CFL):
+        w1 = time.perf_counter()
+        f1 = make_undex_far_field("spherical1d", None, dx, initial_profile=profile,
+                                  t_start=t_start, outer_radius=outer_1d, cfl=cfl)
+        f1.run(spec["t_end"])
+        ref[cfl] = f1.gauge_metrics()[f"{gauge}_radius"]
+        wall_1d += time.perf_counter() - w1
+    (p1, t1), (p0, t0) = ref[CFL / 3], ref[CFL]
+    row = (dx, f"focused, remap {spec['remap_r0']:g} r0", "octant3d", gauge, direction, p1, t1, p, t,
+           100 * (p / p1 - 1), 100 * (t / t1 - 1), 100 * (p / p0 - 1), 100 * (t / t0 - 1))
+    log(f"focused octant dx {dx * 1e3:g} mm {gauge} {direction} (remap {spec['remap_r0']:g} "
+        f"r0, {far.solver.mesh.shape} cells, {wall:.0f} s): 1D {p1 / 1e6:.2f} MPa "
+        f"{t1 * 1e6:.3f} us, run {p / 1e6:.2f} MPa {t * 1e6:.3f} us: {row[9]:+.2f} % / "
+        f"{row[10]:+.2f} %", flush=True)
+    info = {"geometry": f"octant3d focused, {gauge} {direction}, {far.solver.mesh.shape}",
+            "dx": dx, "cells": far.solver.mesh.n_cells, "wall": wall, "wall_1d": wall_1d,
+            "domain": {"outer_r0": f"focused, to {max(spec['extent_r0']):g} r0"}}
+    return row, info
+
+
 def draw(histories, path):
     """Pressure histories of the finest run of each geometry at its gauges."""
     fig, axes = plt.subplots(1, len(histories), figsize=(6 * len(histories), 4.5),
@@ -115,6 +177,7 @@ def main():
     ap.add_argument("--octant3d", type=float, nargs="*", default=[0.004])
     ap.add_argument("--reduced-octant3d", type=float, nargs="*", default=[0.002])
     ap.add_argument("--reduced-axisym", type=float, nargs="*", default=[0.0005])
+    ap.add_argument("--focused-octant3d", type=float, nargs="*", default=[0.0006])
     ap.add_argument("--out", default=str(HERE))
     args = ap.parse_args()
     out = Path(args.out)
@@ -140,6 +203,12 @@ def main():
             if not finer:
                 histories = {k: v for k, v in histories.items() if k[0] != geometry}
                 histories[key] = hist
+    profiles = {5.0: (profile, t_start)}
+    for dx in args.focused_octant3d:
+        for gauge, direction in FOCUSED:
+            row, info = compare_focused(dx, gauge, direction, print, profiles)
+            rows.append(row)
+            infos.append(info)
     load_after = os.getloadavg()
     draw(histories, out / "histories.png")
     lines = [
@@ -168,13 +237,16 @@ def main():
     ]
     for dx, outer_r0, geometry, gauge, direction, p1, t1, p, t, dp, dt, dp0, dt0 in rows:
         ok = "yes" if abs(dp) <= 2 and abs(dt) <= 1 else "**no**"
-        lines.append(f"| {dx * 1e3:g} mm | {outer_r0:g} r0 | {geometry} | {gauge} | "
+        domain = f"{outer_r0:g} r0" if isinstance(outer_r0, float) else outer_r0
+        lines.append(f"| {dx * 1e3:g} mm | {domain} | {geometry} | {gauge} | "
                      f"{direction} | {p1 / 1e6:.1f} | {t1 * 1e6:.2f} | {p / 1e6:.1f} | "
                      f"{t * 1e6:.2f} | {dp:+.2f} | {dt:+.2f} | {ok} | {dp0:+.2f} | {dt0:+.2f} |")
     lines += ["", "| dx | domain | geometry | cells | wall s | wall s, both 1D runs |",
               "|---|---|---|---|---|---|"]
     for i in infos:
-        lines.append(f"| {i['dx'] * 1e3:g} mm | {i['domain']['outer_r0']:g} r0 | "
+        domain = i["domain"]["outer_r0"]
+        domain = f"{domain:g} r0" if isinstance(domain, float) else domain
+        lines.append(f"| {i['dx'] * 1e3:g} mm | {domain} | "
                      f"{i['geometry']} | {i['cells']} | {i['wall']:.0f} | {i['wall_1d']:.0f} |")
     lines += ["", "![pressure histories](histories.png)", ""]
     (out / "RESULTS.md").write_text("\n".join(lines))
