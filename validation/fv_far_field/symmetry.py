@@ -18,7 +18,15 @@ compared with (same spacing, same step: only the geometry differs); the table al
 ``--reduced-octant3d`` spacings run on a smaller domain (outer radius 8.5 r0, 26 us, the 7 r0
 gauges only) so that a 3D run at 2 mm fits in minutes; its 1D and axisymmetric partners run
 on the same domain (the grid then has a slightly different spacing: n = round(R / dx)), as
-do the ``--reduced-axisym`` spacings.  Writes RESULTS.md and histories.png beside this file.
+do the ``--reduced-axisym`` spacings.  ``--focused-octant3d`` spacings run each octant gauge
+(``--focused-gauges``, default all four) on a grid of that spacing around the gauge only
+(``FOCUSED``, ``compare_focused``): that is how the 3D comparison reaches 0.5 mm here.
+Writes RESULTS.md and histories.png into ``--out`` (default: beside this file); the 0.5 mm
+runs of 2026-12-17 are in ``fine/``:
+
+    NUMBA_NUM_THREADS=2 python validation/fv_far_field/symmetry.py --axisym 0.0005 \
+        --octant3d --reduced-octant3d --reduced-axisym --focused-octant3d 0.0005 \
+        --out validation/fv_far_field/fine
 """
 import argparse
 import datetime
@@ -177,7 +185,9 @@ def main():
     ap.add_argument("--octant3d", type=float, nargs="*", default=[0.004])
     ap.add_argument("--reduced-octant3d", type=float, nargs="*", default=[0.002])
     ap.add_argument("--reduced-axisym", type=float, nargs="*", default=[0.0005])
-    ap.add_argument("--focused-octant3d", type=float, nargs="*", default=[0.0006])
+    ap.add_argument("--focused-octant3d", type=float, nargs="*", default=[0.0005])
+    ap.add_argument("--focused-gauges", nargs="*", default=[f"{g}:{d}" for g, d in FOCUSED],
+                    help="which focused octant gauges to run, as gauge:direction")
     ap.add_argument("--out", default=str(HERE))
     args = ap.parse_args()
     out = Path(args.out)
@@ -205,7 +215,7 @@ def main():
                 histories[key] = hist
     profiles = {5.0: (profile, t_start)}
     for dx in args.focused_octant3d:
-        for gauge, direction in FOCUSED:
+        for gauge, direction in (key.split(":") for key in args.focused_gauges):
             row, info = compare_focused(dx, gauge, direction, print, profiles)
             rows.append(row)
             infos.append(info)
@@ -223,7 +233,8 @@ def main():
         f"Initial state: the 1D Lagrangian reference (0.2 mm cells) remapped at t = "
         f"{t_start * 1e6:.2f} us when its shock is at 5 r0 (r0 = {CHARGE_RADIUS * 1e3:.2f} mm), "
         f"cell means of the conserved variables (16 sub-cells per axis where the front "
-        f"crosses a cell); profile {wall_profile:.0f} s.  Scheme: MUSCL (MC limiter, "
+        f"crosses a cell; the focused octant runs start from the later remap their domain "
+        f"column names); profile {wall_profile:.0f} s.  Scheme: MUSCL (MC limiter, "
         f"characteristic), HLLC, SSP-RK2, cfl {CFL} of the unsplit rate.  Peak: largest "
         f"gauge sample (every step); arrival: half-peak crossing, time after detonation.",
         "",
