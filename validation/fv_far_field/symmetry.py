@@ -220,7 +220,8 @@ def main():
             rows.append(row)
             infos.append(info)
     load_after = os.getloadavg()
-    draw(histories, out / "histories.png")
+    if histories:  # only runs on the full domain are drawn
+        draw(histories, out / "histories.png")
     lines = [
         "# UNDEX far field, symmetry: axisymmetric and 3D octant vs 1D spherical",
         "",
