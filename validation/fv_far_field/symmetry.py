@@ -191,6 +191,7 @@ def main():
     ap.add_argument("--out", default=str(HERE))
     args = ap.parse_args()
     out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)  # before the runs, not after an hour of them
     threads = os.environ.get("NUMBA_NUM_THREADS", "all")
     load_before = os.getloadavg()
     started = time.perf_counter()
@@ -260,7 +261,7 @@ def main():
         domain = f"{domain:g} r0" if isinstance(domain, float) else domain
         lines.append(f"| {i['dx'] * 1e3:g} mm | {domain} | "
                      f"{i['geometry']} | {i['cells']} | {i['wall']:.0f} | {i['wall_1d']:.0f} |")
-    lines += ["", "![pressure histories](histories.png)", ""]
+    lines += ["", "![pressure histories](histories.png)", ""] if histories else [""]
     (out / "RESULTS.md").write_text("\n".join(lines))
     print("\n".join(lines))
 
