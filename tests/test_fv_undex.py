@@ -5,14 +5,16 @@ initial state, the 1D run at the multi-D time step), peak / arrival difference t
 axisym axis +0.5/-0.5 % (4 mm), +0.3/-0.2 % (2 mm), +0.2/-0.1 % (1 mm); axisym diagonal
 +7.2/+0.8 %, +3.8/+0.3 %, +2.1/+0.1 %, +1.0/+0.0 % (0.5 mm); octant3d axis +0.6/-0.5 %
 (4 mm), +0.3/-0.2 % (2 mm), diagonal +9.9/+1.1 %, +5.5/+0.3 %.
-The diagonal excess is the direction dependence of the dimension-by-dimension scheme's
-dissipation (an oblique front is captured over fewer normal lengths); it falls at first order
-in dx.
+The diagonal excess is the 1D peak's convergence seen through the diagonal's finer effective
+spacing dx / sqrt(ndim) (validation/fv_far_field/DIAGNOSIS.md); it falls with dx, and the
+criterion of 2 % holds at 0.5 mm (axisymmetric) and 0.4 mm (octant), in
+validation/fv_far_field/ (README.md there).
 """
 import numpy as np
 import pytest
 
-from hybrid_uwx.fv.undex import (CHARGE_RADIUS, analytic_pulse, make_undex_far_field,
+from hybrid_uwx.fv.undex import (CHARGE_RADIUS, TabulatedProfile, analytic_pulse,
+                                 cell_average_state, make_undex_far_field,
                                  profile_from_spherical1d)
 
 DURATION = 50e-6  # s after the remap: the shock passes 9 r0 and its peak
@@ -58,11 +60,19 @@ def _step_profile(r):
     return tuple(np.where(inside, a, b) for a, b in zip(INSIDE, OUTSIDE))
 
 
+# the same jump as a table (the compiled path of cell_average_state): linear over 1e-12 m
+_STEP_TABLE = TabulatedProfile(
+    *(np.array(v, dtype=float) for v in zip(
+        (0.0,) + INSIDE, (FRONT_RADIUS,) + INSIDE, (FRONT_RADIUS + 1e-12,) + OUTSIDE,
+        (1.0,) + OUTSIDE)))
+
+
+@pytest.mark.parametrize("profile", [_step_profile, _STEP_TABLE], ids=["callable", "table"])
 @pytest.mark.parametrize("geometry,domain_volume,ball_fraction",
                          [("spherical1d", 4.0 / 3.0 * np.pi, 1.0),
                           ("axisym", np.pi, 0.5), ("octant3d", 1.0, 0.125)])
 def test_cell_means_hold_the_mass_and_energy_of_a_sharp_spherical_front(
-        geometry, domain_volume, ball_fraction):
+        geometry, domain_volume, ball_fraction, profile):
     """A jump at R_s: the grid's mass and energy are rho_out V + (rho_in - rho_out) V_ball
     (exact volumes), to the midpoint rule's bound: the sub-cells the front crosses,
     |error| <= jump * A_front * sqrt(ndim) dx / m."""
@@ -70,7 +80,7 @@ def test_cell_means_hold_the_mass_and_energy_of_a_sharp_spherical_front(
     from hybrid_uwx.fv.eos_bridge import specific_energy
     kind, params = water_mie_gruneisen()
     length, dx, m = 0.2, 0.01, 16
-    ff = make_undex_far_field(geometry, None, dx, initial_profile=_step_profile,
+    ff = make_undex_far_field(geometry, None, dx, initial_profile=profile,
                               outer_radius=length, subdivisions=m)
     ndim = ff.solver.ndim
     volume = domain_volume * length ** 3
@@ -83,6 +93,26 @@ def test_cell_means_hold_the_mass_and_energy_of_a_sharp_spherical_front(
         exact = outer * volume + (inner - outer) * ball
         bound = abs(inner - outer) * area * np.sqrt(ndim) * dx / m
         assert abs(got[name] - exact) <= bound, (name, got[name] - exact, bound)
+
+
+@pytest.mark.parametrize("geometry,cells", [("spherical", 1), ("axisymmetric", 2),
+                                            ("planar", 3)])
+def test_tabulated_profile_means_are_the_general_means_to_round_off(geometry, cells):
+    """The compiled cell means of a TabulatedProfile (numba, per-cell sums) against the
+    vectorised numpy means of the same profile as a plain callable, on a decaying profile
+    with a sharp front and a table that ends inside the grid (held values beyond it)."""
+    from hybrid_uwx.eos.materials import water_mie_gruneisen
+    from hybrid_uwx.fv.mesh import StructuredMesh, uniform_edges
+    kind, params = water_mie_gruneisen()
+    r = np.linspace(0.004, 0.11, 700)
+    dp = 2.0e8 * (r < 0.09) * np.exp(-(0.09 - r) / 0.04)
+    table = TabulatedProfile(r, 1000.0 + dp / 1500.0 ** 2, dp / 1.5e6, 1.0e5 + dp)
+    n = {1: 120, 2: 40, 3: 14}[cells]
+    mesh = StructuredMesh(geometry, [uniform_edges(0.0, 0.12, n)] * cells)
+    fast = cell_average_state(mesh, table, kind, params)
+    plain = cell_average_state(mesh, lambda q: table(q), kind, params)
+    for a, b in zip(fast, plain):
+        assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(b))
 
 
 @pytest.mark.slow
@@ -101,9 +131,11 @@ def test_axis_gauges_match_spherical_1d_within_2_percent_peak_1_percent_arrival(
 
 @pytest.mark.slow
 def test_diagonal_gauge_mismatch_falls_at_first_order_with_spacing(remapped):
-    """The diagonal excess is the scheme's direction-dependent dissipation, O(dx): halving dx
-    must cut it by 0.6 or more, an observed order of at least 0.74 (measured 7.2 % -> 3.8 %
-    at 7 r0, order 0.92)."""
+    """The diagonal excess is the 1D peak's own convergence seen through the diagonal's finer
+    effective spacing, dx / sqrt(ndim) (validation/fv_far_field/DIAGNOSIS.md), so it falls
+    with dx: halving dx must cut it by 0.6 or more, an observed order of at least 0.74
+    (axisymmetric, 7 r0: 7.2 % -> 3.8 % from 4 to 2 mm, order 0.92; on the 3D octant's
+    diagonal it slows to about 0.63 between 1 and 0.5 mm)."""
     errors = []
     for dx in (0.004, 0.002):
         ref = _metrics(remapped, "spherical1d", dx, time_step_of="axisym")

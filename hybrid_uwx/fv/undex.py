@@ -29,10 +29,12 @@ then held 4 % more energy than the profile, the axisymmetric 1 %, and the axis g
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit, prange
 
 from hybrid_uwx.eos.materials import AMBIENT_PRESSURE, ambient_state, water_mie_gruneisen
 
 from .boundary import Boundary
+from .eos_bridge import specific_energy
 from .mesh import StructuredMesh, focused_edges, uniform_edges
 from .solver import FVSolver
 
@@ -76,17 +78,29 @@ def profile_from_spherical1d(start_radius, cell_size=2.0e-4, **charge_kw):
         if front >= start_radius:
             break
     water = f["material"] == WATER
-    rw = r[water]
-    rho_w = f["density"][water]
-    u_w = f["velocity"][water, 0]
-    p_w = f["pressure"][water]
-
-    def profile(rq):
-        rq = np.asarray(rq, dtype=float)
-        # np.interp extends the first water value inward (the bubble core) and the last out
-        return np.interp(rq, rw, rho_w), np.interp(rq, rw, u_w), np.interp(rq, rw, p_w)
-
+    order = np.argsort(r[water], kind="stable")
+    profile = TabulatedProfile(*(np.ascontiguousarray(a[water][order], dtype=np.float64)
+                                 for a in (r, f["density"], f["velocity"][:, 0],
+                                           f["pressure"])))
     return profile, ref.time
+
+
+@dataclass(frozen=True)
+class TabulatedProfile:
+    """A radial profile (rho, u_r, p)(r) linear between tabulated radii [m] (increasing), held
+    at the first and last values outside them (as ``np.interp``): inside the product bubble
+    the first water cell's state extends to the centre.  ``cell_average_state`` averages it
+    in a compiled loop, without the sample arrays the general callable needs."""
+
+    radius: np.ndarray
+    density: np.ndarray
+    velocity: np.ndarray
+    pressure: np.ndarray
+
+    def __call__(self, r):
+        r = np.asarray(r, dtype=float)
+        return (np.interp(r, self.radius, self.density), np.interp(r, self.radius, self.velocity),
+                np.interp(r, self.radius, self.pressure))
 
 
 def _subcell_points(edges, radial_power, subdivisions):
@@ -115,12 +129,98 @@ def _extreme_points(mesh, pick):
     return out
 
 
+@njit(cache=True, inline="always")
+def _bracket(x, xp, guess):
+    """(j, t): x = xp[j] + t (xp[j + 1] - xp[j]) with t in [0, 1], clamped to the table's
+    ends (so values are held outside it, as np.interp does).  Starts at interval ``guess``
+    (the previous sub-point's: neighbours lie in the same or the next interval) and walks a
+    few intervals before it bisects."""
+    n = xp.shape[0]
+    if x <= xp[0]:
+        return 0, 0.0
+    if x >= xp[n - 1]:
+        return n - 2, 1.0
+    j = min(max(guess, 0), n - 2)
+    for _ in range(4):
+        if x < xp[j]:
+            j -= 1
+        elif x >= xp[j + 1]:
+            j += 1
+        else:
+            return j, (x - xp[j]) / (xp[j + 1] - xp[j])
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) >> 1
+        if xp[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo, (x - xp[lo]) / (xp[lo + 1] - xp[lo])
+
+
+@njit(parallel=True, cache=True)
+def _tabulated_means(centres, fractions, index, radius, density, velocity, pressure, kind,
+                     params):
+    """``_conserved_means`` of a ``TabulatedProfile``: per cell (prange; each writes its own
+    row), the weighted sums over its m^ndim sub-points.  centres, fractions: (ndim, n_max, m)."""
+    n, nd = index.shape
+    m = centres.shape[2]
+    m1 = m if nd > 1 else 1
+    m2 = m if nd > 2 else 1
+    out = np.zeros((n, nd + 2))
+    for c in prange(n):
+        x = np.zeros(3)
+        sums = np.zeros(5)
+        j = 0
+        i0 = index[c, 0]
+        i1 = index[c, 1] if nd > 1 else 0
+        i2 = index[c, 2] if nd > 2 else 0
+        for a in range(m):
+            x[0] = centres[0, i0, a]
+            wa = fractions[0, i0, a]
+            for b in range(m1):
+                wb = wa
+                if nd > 1:
+                    x[1] = centres[1, i1, b]
+                    wb = wa * fractions[1, i1, b]
+                for k in range(m2):
+                    w = wb
+                    if nd > 2:
+                        x[2] = centres[2, i2, k]
+                        w = wb * fractions[2, i2, k]
+                    r = np.sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2])
+                    j, t = _bracket(r, radius, j)
+                    rho = density[j] + t * (density[j + 1] - density[j])
+                    u = velocity[j] + t * (velocity[j + 1] - velocity[j])
+                    p = pressure[j] + t * (pressure[j + 1] - pressure[j])
+                    e = specific_energy(kind, params, rho, p)
+                    sums[0] += w * rho
+                    if r > 0.0:
+                        for d in range(nd):
+                            sums[1 + d] += w * rho * u * x[d] / r
+                    sums[nd + 1] += w * rho * (e + 0.5 * u * u)
+        for v in range(nd + 2):
+            out[c, v] = sums[v]
+    return out
+
+
 def _conserved_means(profile, kind, params, axes, index, chunk_points=2 ** 21):
     """Means of (rho, rho u (ndim), E) over the cells ``index`` (n, ndim) of a radial profile,
     by the sub-points of ``axes`` (per axis: centres (n_d, m), fractions (n_d, m))."""
     from .eos_bridge import specific_energy_array
     nd = index.shape[1]
     m = axes[0][0].shape[1]
+    if isinstance(profile, TabulatedProfile):
+        n_max = max(a[0].shape[0] for a in axes)
+        centres = np.zeros((nd, n_max, m))
+        fractions = np.zeros((nd, n_max, m))
+        for d, (c, f) in enumerate(axes):
+            centres[d, :c.shape[0]] = c
+            fractions[d, :f.shape[0]] = f
+        return _tabulated_means(centres, fractions, np.ascontiguousarray(index, dtype=np.int64),
+                                profile.radius, profile.density, profile.velocity,
+                                profile.pressure, int(kind),
+                                np.ascontiguousarray(params, dtype=np.float64))
     out = np.empty((index.shape[0], nd + 2))
     step = max(1, chunk_points // m ** nd)
     for start in range(0, index.shape[0], step):  # chunks of cells bound the memory
