@@ -55,7 +55,7 @@ def main():
         print(f"| {name} | {threads} | {wall:.1f} | {points / wall:.2e} |")
     base = results[("callable (numpy)", 1)]
     worst = max(float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
-                for key, state in results.items() for a, b in zip(state, base))
+                for state in results.values() for a, b in zip(state, base))
     print(f"largest difference to the numpy path, relative to each field's largest value: "
           f"{worst:.1e}")
 

@@ -13,7 +13,8 @@ axis in 3D.
 
 The profile callable is the seam to the 1D reference: ``profile(r) -> (rho, u_r, p)`` with
 r [m] an array.  ``profile_from_spherical1d`` runs ``hybrid_uwx.reference.spherical1d`` until
-its shock reaches ``start_radius`` and remaps its water cells; the FV far field is
+its shock reaches ``start_radius`` and remaps its water cells (a ``TabulatedProfile``, which
+``cell_average_state`` averages in a compiled loop); the FV far field is
 single-material, so inside the product bubble the water state of the first water cell is
 extended to the centre (the bubble then acts as a water core at the interface pressure;
 all geometries receive the same data, so their comparison is unaffected).
@@ -85,7 +86,7 @@ def profile_from_spherical1d(start_radius, cell_size=2.0e-4, **charge_kw):
     return profile, ref.time
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays: compared by identity, never elementwise
 class TabulatedProfile:
     """A radial profile (rho, u_r, p)(r) linear between tabulated radii [m] (increasing), held
     at the first and last values outside them (as ``np.interp``): inside the product bubble
