@@ -40,7 +40,7 @@ def ours(case, repeats, exact):
         solver_module.PAIR_SKIN = solver_module.SKIN_MARGIN = 0.0
     solver, _ = case.build()
     solver.advance(solver.stable_dt())  # compile and warm up
-    s = solver.state
+    s = solver.particles
     loop = {"time": []}
     original = equations.fluid_rates_pairs
 
@@ -79,7 +79,7 @@ def pysph(solver, case, repeats):
     from pysph.sph.wc.basic import MomentumEquation, TaitEOS
     from pysph.tools.sph_evaluator import SPHEvaluator
 
-    s = solver.state
+    s = solver.particles
     size = case["cells"] * case["dx"]
     fluid = get_particle_array_wcsph(name="fluid", x=s.position[:, 0], y=s.position[:, 1],
                                      u=s.velocity[:, 0], v=s.velocity[:, 1], rho=s.density,
@@ -117,7 +117,7 @@ def main():
     solver, exact = ours(case, args.repeats, True)
     _, skinned = ours(case, args.repeats, False)
     theirs = pysph(solver, case, args.repeats)
-    n = solver.state.n
+    n = solver.particles.n
     pairs = exact["pairs"]
     assert skinned["pairs"] == pairs and exact["entries"] == pairs
     import pysph as pysph_module

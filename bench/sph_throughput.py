@@ -45,7 +45,7 @@ def measure(dim, cells, steps, threads):
         elapsed = time.perf_counter() - t0
     finally:
         solver_module.fluid_rates_pairs = original
-    n = solver.state.n
+    n = solver.particles.n
     pairs_per_step = pair_loop["pairs"] / steps
     return {"dim": dim, "n": n, "threads": threads, "step_s": elapsed / steps,
             "particle_steps_s": n * steps / elapsed,

@@ -8,7 +8,7 @@ from hybrid_uwx.eos.core import TAIT, pressure, sound_speed, tait_params
 from hybrid_uwx.eos.materials import ambient_state, water_mie_gruneisen
 from hybrid_uwx.sph import axisymmetric
 from hybrid_uwx.sph.solver import Materials, SPHConfig, SPHSolver
-from hybrid_uwx.sph.state import WALL, ParticleState, make_state
+from hybrid_uwx.sph.particles import WALL, ParticleSet, make_particles
 from hybrid_uwx.sph.walls import box_wall_ghosts
 
 
@@ -31,12 +31,12 @@ def test_uniform_water_at_rest_stays_at_rest_next_to_the_axis(corrected, viscosi
     c0 = sound_speed(kind, params, rho0, e0)
     dx, size, layers = 1e-3, 0.02, 3
     x = lattice([0.0, 0.0], [size, size], dx)
-    fluid = make_state(x, density=rho0, mass=axisymmetric.ring_mass(x, rho0, dx * dx),
+    fluid = make_particles(x, density=rho0, mass=axisymmetric.ring_mass(x, rho0, dx * dx),
                        internal_energy=e0, smoothing_length=h_over_dx * dx)
     gpos, mirror, flip = box_wall_ghosts([0.0, 0.0], [size, size], dx, layers, [(0, 1), (1, 1)])
-    ghosts = make_state(gpos, density=rho0, mass=axisymmetric.ring_mass(gpos, rho0, dx * dx),
+    ghosts = make_particles(gpos, density=rho0, mass=axisymmetric.ring_mass(gpos, rho0, dx * dx),
                         internal_energy=e0, smoothing_length=h_over_dx * dx, kind=WALL)
-    state = ParticleState.concatenate([fluid, ghosts])
+    state = ParticleSet.concatenate([fluid, ghosts])
     mats = Materials(kinds=np.array([kind]), params=params[None, :],
                      reference_sound_speed=np.array([c0]), names=["water"],
                      ambient_density=np.array([rho0]), ambient_energy=np.array([e0]))
@@ -50,12 +50,12 @@ def test_uniform_water_at_rest_stays_at_rest_next_to_the_axis(corrected, viscosi
                        np.concatenate([np.ones((fluid.n, 2)), flip]))
     for _ in range(1000):
         solver.advance(solver.stable_dt())
-    fl = solver.state.kind != WALL
+    fl = solver.particles.kind != WALL
     p = solver.fields()["pressure"][fl]
-    first_column = solver.state.position[fl, 0] < dx
+    first_column = solver.particles.position[fl, 0] < dx
     assert first_column.sum() == 20
     assert np.abs(p / p0 - 1.0).max() < 1e-3
-    assert np.abs(solver.state.velocity[fl]).max() < 1e-6 * c0
+    assert np.abs(solver.particles.velocity[fl]).max() < 1e-6 * c0
 
 
 
@@ -74,15 +74,15 @@ def _expanding_two_fluid_rates(light_density):
                      ambient_density=np.array([light_density, 1000.0]),
                      ambient_energy=np.zeros(2))
     a, b = 3.0, 5.0
-    state = make_state(x, density=rho, mass=axisymmetric.ring_mass(x, rho, dx * dx),
+    state = make_particles(x, density=rho, mass=axisymmetric.ring_mass(x, rho, dx * dx),
                        velocity=np.stack([a * x[:, 0], b * x[:, 1]], axis=1),
                        smoothing_length=1.3 * dx, material=np.where(light, 0, 1))
     cfg = SPHConfig(dim=2, domain_lo=np.zeros(3), domain_hi=np.array([n * dx, n * dx, 0.0]),
                     h_over_dx=1.3, alpha=1.0, beta=2.0, delta=0.1, shifting=False,
                     mirror_lo=(True, True, False), coordinates="axisymmetric")
     solver = SPHSolver(state, mats, cfg)
-    rate = solver._first_stage()["drho"] / solver.state.density[solver.fluid]
-    return rate, -(2.0 * a + b), solver.state.position[solver.fluid]
+    rate = solver._first_stage()["drho"] / solver.particles.density[solver.fluid]
+    return rate, -(2.0 * a + b), solver.particles.position[solver.fluid]
 
 
 def test_continuity_across_a_100_to_1_density_interface():
@@ -121,14 +121,14 @@ def _viscous_acceleration(dim, axisym):
     v[:, 0] = -eps * s + 0.5 * kappa * s * s
     mass = (axisymmetric.ring_mass(x, rho0, dx * dx) if axisym
             else np.full(len(x), rho0 * dx ** dim))
-    state = make_state(x, density=rho0, mass=mass, velocity=v, smoothing_length=1.3 * dx)
+    state = make_particles(x, density=rho0, mass=mass, velocity=v, smoothing_length=1.3 * dx)
     hi = np.zeros(3)
     hi[:dim] = lo + n * dx
     cfg = SPHConfig(dim=dim, domain_lo=np.zeros(3), domain_hi=hi, h_over_dx=1.3, alpha=1.0,
                     beta=0.0, delta=0.0, shifting=False,
                     coordinates="axisymmetric" if axisym else "cartesian")
     solver = SPHSolver(state, mats, cfg)
-    pos = solver.state.position[solver.fluid]
+    pos = solver.particles.position[solver.fluid]
     i = np.argmin(np.linalg.norm(pos - centre, axis=1))
     return solver._first_stage()["dv"][i, 0], c0 * 1.3 * dx * kappa
 
@@ -173,7 +173,7 @@ def _pulse_solver(x, dx, h_over_dx, alpha, edge, **far_field):
     params = tait_params(PULSE_RHO0, PULSE_C0, gamma)
     b = PULSE_RHO0 * PULSE_C0 ** 2 / gamma
     rho = PULSE_RHO0 * (1.0 + _pulse(R) / b) ** (1.0 / gamma)
-    state = make_state(x, density=rho, mass=axisymmetric.ring_mass(x, rho, dx * dx),
+    state = make_particles(x, density=rho, mass=axisymmetric.ring_mass(x, rho, dx * dx),
                        smoothing_length=h_over_dx * dx)
     mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
                      reference_sound_speed=np.array([PULSE_C0]), names=["water"],
@@ -193,7 +193,7 @@ def _acoustic_pulse_errors(n, t_end=0.4 / PULSE_C0):
     dx = 1.0 / n
     solver = _pulse_solver(lattice([0.0, 0.0], [1.0, 1.0], dx), dx, 2.0, 0.0, 1.0)
     _run_to(solver, t_end)
-    pos = solver.state.position
+    pos = solver.particles.position
     R = np.hypot(pos[:, 0], pos[:, 1])
     angle = np.degrees(np.arctan2(pos[:, 0], pos[:, 1]))
     error = solver.fields()["pressure"] - _exact_pulse(np.maximum(R, 1e-12), solver.time)
@@ -230,7 +230,7 @@ def axial_pulse_solver(n, amplitude, **config):
     params = tait_params(rho0, c0, 7.0)
     R = np.hypot(x[:, 0], x[:, 1] - 0.2)
     rho = rho0 * (1.0 + amplitude * np.exp(-(R / 0.15) ** 2))
-    state = make_state(x, velocity=np.tile([0.0, 0.5], (x.shape[0], 1)), density=rho,
+    state = make_particles(x, velocity=np.tile([0.0, 0.5], (x.shape[0], 1)), density=rho,
                        mass=axisymmetric.ring_mass(x, rho, dx * dx), smoothing_length=1.3 * dx)
     mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
                      reference_sound_speed=np.array([c0]), names=["water"])
@@ -271,7 +271,7 @@ def _pulse_profile_at_return(edge, sponge_width, sponge_strength=10.0):
                            sponge_radius=edge if sponge_width else 0.0,
                            sponge_strength=sponge_strength)
     _run_to(solver, 1.0 / PULSE_C0)
-    pos = solver.state.position
+    pos = solver.particles.position
     R = np.hypot(pos[:, 0], pos[:, 1])
     p = solver.fields()["pressure"]
     which = np.digitize(R, RETURN_BINS) - 1

@@ -14,7 +14,7 @@ from hybrid_uwx.cases.sph_common import lattice
 from hybrid_uwx.eos.core import TAIT, tait_params
 from hybrid_uwx.sph.kernels import kernel_and_gradient_factor
 from hybrid_uwx.sph.solver import Materials, SPHConfig, SPHSolver
-from hybrid_uwx.sph.state import make_state
+from hybrid_uwx.sph.particles import make_particles
 from test_axisymmetric import PULSE_RHO0, axial_pulse_solver
 
 PULSE_CELLS, PULSE_AMPLITUDE = 30, 1e-2
@@ -48,7 +48,7 @@ def _pulse_speed(corrected, h_over_dx=1.3):
     c0, L = case["c0"], case["length"]
     t = 0.25 * L / c0
     _run_to(solver, t)
-    x = solver.state.position[:, 0]
+    x = solver.particles.position[:, 0]
     p = solver.fields()["pressure"]
     right = x > 0.5 * L
     dp = p[right] - np.median(p)
@@ -83,7 +83,7 @@ def _ring_pulse(corrected, cfl, alpha=0.5, viscosity_form="monaghan"):
 def _ring_pulse_acoustic_energy():
     """sum m p'^2 / (2 rho0^2 c0^2) of the initial pulse (linear acoustics)."""
     solver, c0 = axial_pulse_solver(PULSE_CELLS, PULSE_AMPLITUDE)
-    s = solver.state
+    s = solver.particles
     drho = s.density - PULSE_RHO0
     return float(np.sum(s.mass * (c0 * c0 * drho) ** 2 / (2.0 * PULSE_RHO0 ** 2 * c0 ** 2)))
 
@@ -118,7 +118,7 @@ def test_corrected_force_conserves_momentum_in_a_periodic_box(dim, cells):
     gamma, c0, rho0 = 7.0, 20.0, 1000.0
     params = tait_params(rho0, c0, gamma)
     rho = rho0 * (1.0 + 1e-3 * rng.standard_normal(x.shape[0]))
-    state = make_state(x, velocity=rng.uniform(-1.0, 1.0, x.shape), density=rho,
+    state = make_particles(x, velocity=rng.uniform(-1.0, 1.0, x.shape), density=rho,
                        mass=rho * dx ** dim, smoothing_length=1.3 * dx)
     mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
                      reference_sound_speed=np.array([c0]), names=["water"])
@@ -149,7 +149,7 @@ def test_bulk_viscosity_and_its_work_under_uniform_compression(dim):
     eps = 0.4
     rho = np.full(x.shape[0], 1.01 * rho0)
     h = 1.3 * dx
-    state = make_state(x, velocity=-eps * x, density=rho, mass=rho * dx ** dim,
+    state = make_particles(x, velocity=-eps * x, density=rho, mass=rho * dx ** dim,
                        smoothing_length=h)
     mats = Materials(kinds=np.array([TAIT]), params=params[None, :],
                      reference_sound_speed=np.array([c0]), names=["water"])
@@ -158,7 +158,7 @@ def test_bulk_viscosity_and_its_work_under_uniform_compression(dim):
                     alpha=alpha, beta=beta, delta=0.0, shifting=False, corrected_force=True,
                     viscosity_form="bulk")
     solver = SPHSolver(state, mats, cfg)
-    s = solver.state
+    s = solver.particles
     rates = solver._evaluate(s.position.copy(), s.velocity.copy(), s.density.copy(),
                              s.internal_energy.copy(), s.smoothing_length.copy())
     rate = dim * eps

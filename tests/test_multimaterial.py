@@ -10,7 +10,7 @@ from hybrid_uwx.reference.empirical import TNT_DENSITY, charge_radius
 from hybrid_uwx.sph.charge import lattice_volume_ratio, octant_lattice, place_charge
 from hybrid_uwx.sph.far_field import sponge_coefficient
 from hybrid_uwx.sph.solver import Materials, SPHConfig, SPHSolver
-from hybrid_uwx.sph.state import make_state
+from hybrid_uwx.sph.particles import make_particles
 
 
 def two_water_materials(density_ratio):
@@ -40,21 +40,21 @@ def test_delta_sph_does_not_diffuse_density_across_a_material_interface():
     material = (x[:, 0] > 0.5 * n * dx).astype(np.int64)
     rho = np.array([states[k][0] for k in material])
     e = np.array([states[k][1] for k in material])
-    state = make_state(x, density=rho, mass=rho * dx ** 2, internal_energy=e,
+    state = make_particles(x, density=rho, mass=rho * dx ** 2, internal_energy=e,
                        smoothing_length=1.3 * dx, material=material)
     cfg = SPHConfig(dim=2, domain_lo=np.zeros(3), domain_hi=np.array([n * dx, n * dx, 0.0]),
                     h_over_dx=1.3, alpha=1.0, beta=2.0, delta=0.1, shifting=False,
                     periodic=(True, True, False))
     solver = SPHSolver(state, mats, cfg)
-    rho0 = {i: r for i, r in zip(range(solver.state.n), solver.state.density)}
-    initial = solver.state.density.copy()
+    rho0 = {i: r for i, r in zip(range(solver.particles.n), solver.particles.density)}
+    initial = solver.particles.density.copy()
     for _ in range(20):
         solver.advance(solver.stable_dt())
-    change = np.abs(solver.state.density - initial) / initial
+    change = np.abs(solver.particles.density - initial) / initial
     assert change.max() < 1e-10
-    assert np.abs(solver.state.velocity).max() < 1e-8
+    assert np.abs(solver.particles.velocity).max() < 1e-8
     assert rho0  # the state really had particles of both materials
-    assert set(np.unique(solver.state.material)) == {0, 1}
+    assert set(np.unique(solver.particles.material)) == {0, 1}
 
 
 @pytest.mark.parametrize("dx, octant", [(0.005, True), (0.003, True), (0.004, False)])
@@ -97,7 +97,7 @@ def plane_pulse_run(sponge_width, t_end):
     e = e0 + np.zeros_like(rho)
     # isentropic energy to first order: de = p/rho^2 drho
     e += 1.0e5 / rho0 ** 2 * (rho - rho0)
-    state = make_state(x, velocity=u[:, None], density=rho, mass=rho0 * dx,
+    state = make_particles(x, velocity=u[:, None], density=rho, mass=rho0 * dx,
                        internal_energy=e, smoothing_length=1.3 * dx)
     state.mass[:] = rho * dx
     cfg = SPHConfig(dim=1, domain_lo=np.zeros(3), domain_hi=np.array([1.0, 0, 0]),

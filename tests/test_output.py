@@ -186,10 +186,10 @@ def _fluid_index(solver):
 
 
 @pytest.mark.parametrize("quantity, spoil", [
-    ("density is nan", lambda s: s.state.density.__setitem__(_fluid_index(s), np.nan)),
-    ("density -5 <= 0", lambda s: s.state.density.__setitem__(_fluid_index(s), -5.0)),
-    ("velocity is not finite", lambda s: s.state.velocity.__setitem__((_fluid_index(s), 0), np.inf)),
-    ("left the domain", lambda s: s.state.position.__setitem__((_fluid_index(s), 0), 50.0)),
+    ("density is nan", lambda s: s.particles.density.__setitem__(_fluid_index(s), np.nan)),
+    ("density -5 <= 0", lambda s: s.particles.density.__setitem__(_fluid_index(s), -5.0)),
+    ("velocity is not finite", lambda s: s.particles.velocity.__setitem__((_fluid_index(s), 0), np.inf)),
+    ("left the domain", lambda s: s.particles.position.__setitem__((_fluid_index(s), 0), 50.0)),
 ])
 def test_failure_in_process_leaves_the_last_good_checkpoint_and_the_failing_state(
         tmp_path, monkeypatch, quantity, spoil):

@@ -53,7 +53,7 @@ def captured_call(name, overrides, want_shift, monkeypatch, which="rates"):
         got["args"] = tuple(args)
 
     monkeypatch.setattr(owner, attr, spy)
-    s = solver.state
+    s = solver.particles
     solver._evaluate(s.position.copy(), s.velocity.copy(), s.density.copy(),
                      s.internal_energy.copy(), s.smoothing_length.copy(),
                      want_shift=want_shift)

@@ -19,7 +19,7 @@ def test_reused_lists_give_the_rates_of_a_fresh_search(name, overrides):
         solver.advance(solver.stable_dt())
     dt = solver.stable_dt()
     first = solver._first_stage()
-    s = solver.state
+    s = solver.particles
     fl = solver.fluid
     x = s.position.copy()
     v = s.velocity.copy()

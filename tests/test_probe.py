@@ -22,7 +22,7 @@ def test_probe_equals_a_brute_force_shepard_sum_with_mirror_images():
                                                 "gauge_standoffs=7,"]).build()
     for _ in range(40):  # the products expand: h now varies over the particles
         solver.advance(solver.stable_dt())
-    s = solver.state
+    s = solver.particles
     fl = solver.fluid
     assert s.smoothing_length[fl].max() > 1.5 * s.smoothing_length[fl].min()
     points = np.array(list(gauges.values()) + [[0.0, 0.0, 0.0], [0.002, 0.03, 0.0],

@@ -166,7 +166,7 @@ def test_resume_skips_a_torn_or_corrupted_newest_checkpoint(killed, reference):
                 f.truncate(size // 2)
         else:
             with h5py.File(newest, "r") as f:
-                offset = f["solver/state/density"].id.get_offset()
+                offset = f["solver/particles/density"].id.get_offset()
             with open(newest, "r+b") as f:
                 f.seek(offset + 3)
                 byte = f.read(1)

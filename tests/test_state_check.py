@@ -6,7 +6,7 @@ floor, a particle outside the domain)."""
 import numpy as np
 import pytest
 
-from hybrid_uwx.driver import _state_problem
+from hybrid_uwx.core.callbacks import state_problem as _state_problem
 from hybrid_uwx.io.case import load_case
 
 MIN_PRESSURE = -1.0e12
@@ -29,11 +29,11 @@ def _full_scan(solver):
             self.health = inner.health
             self.fields = inner.fields
 
-    return _state_problem(Plain(solver), {"min_pressure": MIN_PRESSURE})
+    return _state_problem(Plain(solver), MIN_PRESSURE)
 
 
 def _spoil(solver, what, i):
-    s = solver.state
+    s = solver.particles
     if what == "position":
         s.position[i, 1] = np.nan
     elif what == "outside":
@@ -68,7 +68,7 @@ def test_a_sound_state_passes_both_checks():
                                   "smoothing_length", "pressure below the floor"])
 def test_every_defect_the_full_scan_names_fails_the_fast_check(what):
     solver = _stepped_solver()
-    water = int(np.flatnonzero(solver.state.material == 0)[10])
+    water = int(np.flatnonzero(solver.particles.material == 0)[10])
     _spoil(solver, what, water)
     assert _full_scan(solver) is not None
     assert not solver.is_sound(MIN_PRESSURE)

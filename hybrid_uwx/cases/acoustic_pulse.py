@@ -5,7 +5,7 @@ import numpy as np
 
 from ..errors import UserError
 from ..sph.solver import SPHSolver
-from ..sph.state import make_state
+from ..sph.particles import make_particles
 from .sph_common import config, lattice, tait_water
 
 
@@ -41,7 +41,7 @@ def build(case):
     hi = [L] if dim == 1 else [L, case["strip_rows"] * dx]
     x = lattice([0.0] * dim, hi, dx)
     rho = case["rho0"] + initial_density_perturbation(case, x[:, 0])
-    state = make_state(x, density=rho, mass=rho * dx ** dim,
+    state = make_particles(x, density=rho, mass=rho * dx ** dim,
                        smoothing_length=case["h_over_dx"] * dx)
     cfg = config(case, dim, [0.0] * dim, hi, periodic=(True, True, False))
     solver = SPHSolver(state, tait_water(case), cfg)

@@ -2,7 +2,7 @@
 import numpy as np
 
 from ..sph.solver import SPHSolver
-from ..sph.state import make_state
+from ..sph.particles import make_particles
 from .sph_common import config, lattice, tait_water
 
 
@@ -15,7 +15,7 @@ def build(case):
     x += rng.uniform(-case["jitter"], case["jitter"], x.shape) * dx
     v = rng.uniform(-case["velocity"], case["velocity"], x.shape)
     rho = np.full(x.shape[0], case["rho0"])
-    state = make_state(x, velocity=v, density=rho, mass=case["rho0"] * dx ** dim,
+    state = make_particles(x, velocity=v, density=rho, mass=case["rho0"] * dx ** dim,
                        smoothing_length=case["h_over_dx"] * dx)
     cfg = config(case, dim, [0.0] * dim, [size] * dim, periodic=(True, True, True))
     solver = SPHSolver(state, tait_water(case), cfg)

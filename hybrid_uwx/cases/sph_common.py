@@ -4,7 +4,7 @@ import numpy as np
 from ..eos.core import TAIT, tait_params
 from ..errors import UserError
 from ..sph.solver import Materials, SPHConfig, SPHSolver
-from ..sph.state import WALL, ParticleState, make_state
+from ..sph.particles import WALL, ParticleSet, make_particles
 from ..sph.walls import box_wall_ghosts
 
 
@@ -60,11 +60,11 @@ def tank_solver(case, fluid, tank_lo, tank_hi, walls, gravity, density_of, domai
     # gradient balances gravity from the first step (a uniform mass rho0 dx^d would leave
     # the volumes rho0/rho too small and the column oscillating)
     rho = density_of(fluid)
-    fl = make_state(fluid, density=rho, mass=rho * dx ** dim, smoothing_length=h)
+    fl = make_particles(fluid, density=rho, mass=rho * dx ** dim, smoothing_length=h)
     gpos, mirror, flip = box_wall_ghosts(tank_lo, tank_hi, dx, layers, walls)
     grho = density_of(gpos)
-    gs = make_state(gpos, density=grho, mass=grho * dx ** dim, smoothing_length=h, kind=WALL)
-    state = ParticleState.concatenate([fl, gs])
+    gs = make_particles(gpos, density=grho, mass=grho * dx ** dim, smoothing_length=h, kind=WALL)
+    state = ParticleSet.concatenate([fl, gs])
     mirrors = np.concatenate([np.zeros((fl.n, dim)), mirror])
     flips = np.concatenate([np.ones((fl.n, dim)), flip])
     lo = np.asarray(tank_lo, float) - layers * dx

@@ -14,7 +14,7 @@ from ..errors import UserError
 from ..reference.empirical import TNT_DENSITY, charge_radius
 from ..sph.charge import octant_lattice, place_charge
 from ..sph.solver import Materials, SPHConfig, SPHSolver
-from ..sph.state import make_state
+from ..sph.particles import make_particles
 from .undex_1d import RELATIVE_STANDOFFS, summarize  # noqa: F401  (summary hook)
 
 WATER = 0
@@ -91,7 +91,7 @@ def build(case):
     p = np.array([pressure(mats.kinds[k], mats.params[k], r, s)
                   for k, r, s in ((WATER, rho[~inside][0], e[~inside][0]),
                                   (PRODUCTS, rho[inside][0], e[inside][0]))])
-    state = make_state(x, density=rho, mass=mass, internal_energy=e, pressure=p[material],
+    state = make_particles(x, density=rho, mass=mass, internal_energy=e, pressure=p[material],
                        smoothing_length=case["h_over_dx"] * (mass / rho) ** (1.0 / 3.0),
                        material=material)
     lo = np.zeros(3) if octant else np.full(3, -half)

@@ -13,7 +13,7 @@ import numpy as np
 from ..reference.empirical import TNT_DENSITY, charge_radius
 from ..sph.axisymmetric import ring_mass
 from ..sph.solver import SPHConfig, SPHSolver
-from ..sph.state import make_state
+from ..sph.particles import make_particles
 from .undex_1d import RELATIVE_STANDOFFS, summarize  # noqa: F401  (summary hook)
 from .undex_3d import PRODUCTS, WATER, materials, standoffs
 from .undex_3d import check as check_3d
@@ -62,7 +62,7 @@ def build(case):
     mass[inside] *= share * case["charge_mass"] / mass[inside].sum()
     material = np.where(inside, PRODUCTS, WATER)
     area = mass / (2.0 * np.pi * x[:, 0] * rho)
-    state = make_state(x, density=rho, mass=mass, internal_energy=e,
+    state = make_particles(x, density=rho, mass=mass, internal_energy=e,
                        smoothing_length=case["h_over_dx"] * np.sqrt(area), material=material)
     lo = np.array([0.0, 0.0 if half_space else -half, 0.0])
     cfg = SPHConfig(dim=2, domain_lo=lo, domain_hi=np.array([half, half, 0.0]),

@@ -78,8 +78,10 @@ from .adaptive_search import find_neighbours_adaptive
 from .equations import fluid_rates, fluid_rates_pairs, inverse_kernel_values
 from .kernels import SUPPORT
 from .neighbours import build_images, find_neighbours, pair_chunks, spatial_order
-from .state import FLUID, WALL, ParticleState
+from .particles import BUFFER, FLUID, WALL, ParticleSet
+from .sampling import COVERAGE, cartesian_velocity, coverage_and_nearest, solver_coordinates
 from .walls import mls_interpolate
+from ..core.protocol import SAMPLE_NAMES
 from numba import njit, prange
 
 # relative widening of the supports in the pair lists kept for a step's later stages: every
@@ -88,6 +90,8 @@ from numba import njit, prange
 PAIR_SKIN = 0.05
 SKIN_MARGIN = 1.5
 MAX_SKIN = 1.0
+# sampling at up to this many points first keeps the particles near them (gauges)
+FEW_POINTS = 64
 
 
 @njit(cache=True, parallel=True)
@@ -145,6 +149,7 @@ class SPHConfig:
     sponge_radius: float = 0.0
     sponge_centre: np.ndarray = field(default_factory=lambda: np.zeros(3))
     coordinates: str = "cartesian"
+    seed: int = 0
     axis_floor: float = 0.25
     corrected_force: bool = False
     viscosity_form: str = "monaghan"
@@ -203,8 +208,8 @@ def _mirrored_points(points, lo, hi, mirror_lo, mirror_hi):
     return np.concatenate(out)
 
 
-def _pad3(a):
-    out = np.zeros((a.shape[0], 3))
+def _pad3(a, fill=0.0):
+    out = np.full((a.shape[0], 3), fill)
     out[:, :a.shape[1]] = a
     return out
 
@@ -216,9 +221,8 @@ class SPHSolver:
     each velocity component given to it (ignored for fluid particles).
     """
 
-    def __init__(self, state: ParticleState, materials: Materials, config: SPHConfig,
+    def __init__(self, particles: ParticleSet, materials: Materials, config: SPHConfig,
                  mirror=None, flip=None):
-        self.state = state
         self.materials = materials
         if config.viscosity_form not in ("monaghan", "bulk"):
             raise ValueError('viscosity_form must be "monaghan" or "bulk"')
@@ -235,10 +239,19 @@ class SPHSolver:
             mirror_lo[axisymmetric.RADIUS] = True
             config.mirror_lo = tuple(mirror_lo)
         self.config = config
-        self.dim = state.dim
-        n = state.n
-        self.mirror = np.zeros((n, self.dim)) if mirror is None else np.asarray(mirror, float)
-        self.flip = np.ones((n, self.dim)) if flip is None else np.asarray(flip, float)
+        self.dim = particles.dim
+        dim = self.dim
+        # what the solver keeps per particle, beside the state, in the set's registry:
+        # each wall ghost's mirror point and the sign given to each velocity component
+        # there (ignored for other kinds), the free-surface indicator of the last
+        # evaluation (1 = interior), and |displacement| + growth of h over the last step
+        # (the pair skins)
+        particles.register("mirror", 0.0, (dim,), values=mirror)
+        particles.register("flip", 1.0, (dim,), values=flip)
+        particles.register("indicator", 1.0)
+        particles.register("excursion", 0.0)
+        particles.rng = np.random.default_rng(config.seed)
+        self.particles = particles
         self.time = 0.0
         self.step = 0
         self._stage1 = None
@@ -246,62 +259,48 @@ class SPHSolver:
         self._fields = None
         # pairs in the lists of every evaluation so far (benchmarks)
         self.pair_count_total = 0
-        # free-surface indicator of the last evaluation (1 = interior), per particle
-        self._indicator = np.ones(n)
-        # |displacement| + growth of h over the last step, per particle (the pair skins)
-        self._excursion = np.zeros(n)
         self._gravity = np.zeros(3)
         self._gravity[:self.dim] = np.asarray(config.gravity, float)[:self.dim]
         self._reorder()
 
     @property
     def n_items(self):
-        return self.state.n
+        return self.particles.n
 
     # ------------------------------------------------------------------ state handling
     def _reorder(self):
         """Sort particles by cell so that neighbours are close in memory."""
-        s = self.state
-        order = spatial_order(s.position, SUPPORT * s.smoothing_length.max())
-        self.state = s.take(order)
-        if np.any(s.kind == WALL):
-            # (only wall ghosts read theirs: nothing to permute without ghosts)
-            self.mirror = self.mirror[order]
-            self.flip = self.flip[order]
-        self._indicator = self._indicator[order]
-        self._excursion = self._excursion[order]
-        self._find_kinds()
+        s = self.particles
+        s.take(spatial_order(s.position, SUPPORT * s.smoothing_length.max()))
+        self.particles_changed()
 
-    def _find_kinds(self):
-        """Index arrays of the fluid particles and the wall ghosts; ``_sel`` selects the
-        fluid rows in numpy expressions: a slice (views, no copies) when every particle is
-        fluid, as in the free-field shock runs, else the index array."""
-        self.fluid = np.flatnonzero(self.state.kind == FLUID)
-        self.ghosts = np.flatnonzero(self.state.kind == WALL)
-        self._sel = slice(None) if self.ghosts.size == 0 else self.fluid
+    def particles_changed(self):
+        """Call after particles were added, removed, reordered or had their kind changed:
+        the index arrays of the kinds (``fluid``, ``ghosts``, ``buffers``) are found again
+        and every cache of the old set is dropped.  ``_sel`` selects the fluid rows in
+        numpy expressions: a slice (views, no copies) when every particle is fluid, as in
+        the free-field shock runs, else the index array."""
+        kind = self.particles.kind
+        self.fluid = np.flatnonzero(kind == FLUID)
+        self.ghosts = np.flatnonzero(kind == WALL)
+        self.buffers = np.flatnonzero(kind == BUFFER)
+        self._sel = slice(None) if self.fluid.size == kind.size else self.fluid
+        # the rows whose pressure follows from their own state (all but wall ghosts)
+        self._eos_rows = np.flatnonzero(kind != WALL)
         self._stage1 = None
         self._pairs = None
         self._fields = None
 
     def get_state(self):
-        out = {"state/" + k: v for k, v in self.state.arrays().items()}
-        out.update({"mirror": self.mirror, "flip": self.flip, "indicator": self._indicator,
-                    "excursion": self._excursion,
-                    "time": self.time, "step": self.step})
+        out = self.particles.get_state("particles/")
+        out.update({"time": self.time, "step": self.step})
         return out
 
     def set_state(self, data):
-        arrays = {k[len("state/"):]: np.asarray(v) for k, v in data.items()
-                  if k.startswith("state/")}
-        self.state = ParticleState(**arrays)
-        self.mirror = np.asarray(data["mirror"])
-        self.flip = np.asarray(data["flip"])
-        self._indicator = np.asarray(data["indicator"])
-        # (checkpoints written before the per-particle skins: the base skin to start)
-        self._excursion = np.asarray(data.get("excursion", np.zeros(self.state.n)))
+        self.particles = ParticleSet.from_state(data, "particles/")
         self.time = float(data["time"])
         self.step = int(data["step"])
-        self._find_kinds()
+        self.particles_changed()
 
     # ------------------------------------------------------------------ evaluation
     def _pair_lists(self, x, h, reuse):
@@ -329,7 +328,7 @@ class SPHSolver:
                 img_pos = x[src] * img_sign + img_shift
                 X = np.concatenate([_pad3(x), _pad3(img_pos)])
                 return src, img_sign, img_pos, X, offsets, neighbours
-        skin = np.minimum(PAIR_SKIN + SKIN_MARGIN * self._excursion / h, MAX_SKIN)
+        skin = np.minimum(PAIR_SKIN + SKIN_MARGIN * self.particles.excursion / h, MAX_SKIN)
         widened = h * (1.0 + skin)
         has_images = any(cfg.periodic[:dim]) or any(cfg.mirror_lo[:dim]) \
             or any(cfg.mirror_hi[:dim])
@@ -346,7 +345,7 @@ class SPHSolver:
         X = np.concatenate([_pad3(x), _pad3(img_pos)])
         H = np.concatenate([widened, widened[src]])
         if gh.size:
-            queries = np.concatenate([X[fl], _pad3(self.mirror[gh])])
+            queries = np.concatenate([X[fl], _pad3(self.particles.mirror[gh])])
             qh = np.concatenate([widened[fl], widened[gh]])
         else:
             queries = X[:x.shape[0]]
@@ -360,7 +359,7 @@ class SPHSolver:
         """Rates for the fluid particles at the real-particle fields (x, v, rho, e, h);
         ``reuse``: the pair lists of the step's first evaluation may serve."""
         cfg = self.config
-        s = self.state
+        s = self.particles
         dim = self.dim
         n = s.n
         v3 = _pad3(v)
@@ -372,10 +371,11 @@ class SPHSolver:
         if isinstance(sel, slice):
             _equation_of_state(s.material, mats.kinds, mats.params, rho, e, p, c)
         else:
-            _equation_of_state(s.material[fl], mats.kinds, mats.params, rho[fl], e[fl],
-                               p_f := np.empty(fl.size), c_f := np.empty(fl.size))
-            p[fl] = p_f
-            c[fl] = c_f
+            rows = self._eos_rows
+            _equation_of_state(s.material[rows], mats.kinds, mats.params, rho[rows], e[rows],
+                               p_f := np.empty(rows.size), c_f := np.empty(rows.size))
+            p[rows] = p_f
+            c[rows] = c_f
         # images and neighbour lists: fluid targets first, then ghost mirror points
         src, img_sign, img_pos, X, offsets, neighbours = self._pair_lists(x, h, reuse)
         x3 = X[:n]  # the particles' rows (a view: read only)
@@ -386,7 +386,7 @@ class SPHSolver:
         material = np.concatenate([s.material, s.material[src]])
         mass = np.concatenate([s.mass, s.mass[src]])
         gh = self.ghosts
-        mirror3 = _pad3(self.mirror[gh])
+        mirror3 = _pad3(self.particles.mirror[gh])
         self.last_pair_count = int(offsets[-1])  # pairs of this evaluation (benchmarks)
         self.pair_count_total += self.last_pair_count
         nf = fl.size
@@ -417,7 +417,7 @@ class SPHSolver:
             p_g = p_m + rho_m * ((x3[gh] - mirror3) @ self._gravity)
             rho_g = rho_m + (p_g - p_m) / np.maximum(c_m, 1e-30) ** 2
             vel = interp[:, 4:4 + dim]
-            vel_g = -vel if cfg.no_slip else vel * self.flip[gh]
+            vel_g = -vel if cfg.no_slip else vel * self.particles.flip[gh]
             rho[gh] = np.where(empty, s.density[gh], rho_g)
             p[gh] = np.where(empty, 0.0, p_g)
             e[gh] = np.where(empty, s.internal_energy[gh], e_m)
@@ -438,7 +438,7 @@ class SPHSolver:
         # gradient of the previous evaluation's lambda (its normal direction)
         g_f = np.empty((nf, 3))
         grad_lam = np.empty((nf, 3))
-        LAM = extend(self._indicator)
+        LAM = extend(self.particles.indicator)
         bulk = cfg.viscosity_form == "bulk"
         div = np.empty(nf)
         # the pair loops visit each pair of fluid particles once (but the (r, z) rates)
@@ -455,7 +455,8 @@ class SPHSolver:
             grad_rho = np.zeros((n, 3))
             grad_rho[fl] = g_f
         GRAD = extend(grad_rho, sign3)
-        own_gradient = kind != WALL
+        # wall ghosts and buffer particles take the target's own density gradient
+        own_gradient = kind == FLUID
         drho = np.empty(nf)
         dv = np.empty((nf, 3))
         de = np.empty(nf)
@@ -500,7 +501,7 @@ class SPHSolver:
             # form h ~ (r rho)^(-1/2) diverges for a ring drifting to the axis
             benz_dim = 3 if cfg.axisymmetric else dim
             rates["dh"] = -h[sel] / (benz_dim * rho[sel]) * drho
-        self._indicator[sel] = indicator
+        self.particles.indicator[sel] = indicator
         if want_shift:
             rates.update(indicator=indicator, grad_indicator=grad_lam, shift_sum=shift_sum)
         return rates
@@ -528,18 +529,21 @@ class SPHSolver:
         def reflect(a, signs):
             return a * signs[:, :, None] * signs[:, None, :]
 
-        if not gh.size:
+        if self.fluid.size == self.particles.n:
             # every particle is fluid, in order: the sources are L and its images
             return np.concatenate([correction, reflect(correction[src], sign3)])
-        full = np.broadcast_to(np.eye(3), (self.state.n, 3, 3)).copy()
+        # buffer particles: no correction of their own
+        full = np.broadcast_to(np.eye(3), (self.particles.n, 3, 3)).copy()
         full[self.fluid] = correction
+        if not gh.size:
+            return np.concatenate([full, reflect(full[src], sign3)])
         # the ghosts' own entries are excluded from the interpolation (fluid sources)
         sources = np.concatenate([full, reflect(full[src], sign3)]).reshape(-1, 9)
         l_gh = np.empty((gh.size, 9))
         mls_interpolate(ghost_offsets, ghost_neighbours, mirror3, h[gh], X, volume, H,
                         self.dim, kind == FLUID, sources, l_gh)
         flip3 = np.ones((gh.size, 3))
-        flip3[:, :self.dim] = self.flip[gh]
+        flip3[:, :self.dim] = self.particles.flip[gh]
         l_gh = reflect(l_gh.reshape(-1, 3, 3), flip3)
         ok = np.all(np.isfinite(l_gh), axis=(1, 2))
         full[gh[ok]] = l_gh[ok]
@@ -568,7 +572,7 @@ class SPHSolver:
         absorb_hi = np.array([not (cfg.periodic[a] or cfg.mirror_hi[a]) for a in range(3)])
         rate_max = cfg.sponge_strength * np.asarray(mats.reference_sound_speed, float) \
             / cfg.sponge_width
-        far_field.sponge_rates(self.fluid, x3, v3, rho, e, self.state.material,
+        far_field.sponge_rates(self.fluid, x3, v3, rho, e, self.particles.material,
                                np.asarray(mats.ambient_density, float),
                                np.asarray(mats.ambient_energy, float),
                                np.asarray(cfg.domain_lo, float), np.asarray(cfg.domain_hi, float),
@@ -584,7 +588,7 @@ class SPHSolver:
     # ------------------------------------------------------------------ protocol
     def _first_stage(self):
         if self._stage1 is None:
-            s = self.state
+            s = self.particles
             self._stage1 = self._evaluate(s.position.copy(), s.velocity.copy(),
                                           s.density.copy(), s.internal_energy.copy(),
                                           s.smoothing_length.copy())
@@ -594,11 +598,11 @@ class SPHSolver:
         r = self._first_stage()
         cfg = self.config
         fl = self.fluid
-        h = self.state.smoothing_length
+        h = self.particles.smoothing_length
         scale = cfg.viscosity_scale if cfg.viscosity_form == "monaghan" else 1.0
         alpha = cfg.alpha * scale
         beta = cfg.beta * scale
-        bound, acc = step_kernels.step_bound(fl, h, r["c"], self.state.velocity, r["max_mu"],
+        bound, acc = step_kernels.step_bound(fl, h, r["c"], self.particles.velocity, r["max_mu"],
                                              r["dv"], alpha, beta)
         dt_cv = cfg.cfl * bound
         dt_f = 0.25 * np.sqrt(h[self._sel].min() / acc) if acc > 0 else np.inf
@@ -608,7 +612,7 @@ class SPHSolver:
         if self.config.time_scheme == "rk4":
             self._advance_rk4(dt)
             return
-        s = self.state
+        s = self.particles
         fl = self._sel
         r1 = self._first_stage()
         x_start = s.position.copy()
@@ -619,7 +623,9 @@ class SPHSolver:
         e = s.internal_energy.copy()
         h = s.smoothing_length.copy()
         half = 0.5 * dt
+        bf = self.buffers
         x[fl] += half * s.velocity[fl]
+        x[bf] += half * s.velocity[bf]
         v[fl] += half * r1["dv"]
         rho[fl] += half * r1["drho"]
         e[fl] += half * r1["de"]
@@ -644,14 +650,15 @@ class SPHSolver:
         if self.config.shifting:
             x[fl] += self._shift(r2)
         s.position[fl] = x[fl]
+        s.position[bf] = x_start[bf] + dt * s.velocity[bf]
         self._finish_step(dt, x_start, h_start)
 
     def _finish_step(self, dt, x_start, h_start):
-        s = self.state
-        self._excursion = (np.sqrt(((s.position - x_start) ** 2).sum(axis=1))
+        s = self.particles
+        self.particles.excursion = (np.sqrt(((s.position - x_start) ** 2).sum(axis=1))
                            + np.maximum(s.smoothing_length - h_start, 0.0))
         if self.config.axisymmetric:
-            axisymmetric.reflect_at_axis(self.state.position, self.state.velocity)
+            axisymmetric.reflect_at_axis(self.particles.position, self.particles.velocity)
         self._wrap_periodic()
         self.time += dt
         self.step += 1
@@ -663,7 +670,7 @@ class SPHSolver:
         capped as in the two-stage scheme; shifting (when on) takes the first midpoint
         stage's sums, as the two-stage scheme takes its midpoint's; wall ghosts keep the
         values interpolated at the last stage (for output)."""
-        s = self.state
+        s = self.particles
         fl = self._sel
         variable_h = self.config.variable_h
         start = (s.position.copy(), s.velocity.copy(), s.density.copy(),
@@ -684,6 +691,7 @@ class SPHSolver:
             step = fraction * dt
             x, v, rho, e, h = (a.copy() for a in start)
             x[fl] += step * stage_velocity
+            x[self.buffers] += step * v0[self.buffers]
             v[fl] += step * rates["dv"]
             rho[fl] += step * rates["drho"]
             e[fl] += step * rates["de"]
@@ -708,6 +716,7 @@ class SPHSolver:
         s.pressure[:] = rates["p"]
         if shift_rates is not None:
             s.position[fl] += self._shift(shift_rates)
+        s.position[self.buffers] = x0[self.buffers] + dt * v0[self.buffers]
         self._finish_step(dt, x0, h0)
 
     def _wrap_periodic(self):
@@ -716,7 +725,7 @@ class SPHSolver:
         for a in range(self.dim):
             if cfg.periodic[a]:
                 lo, hi = cfg.domain_lo[a], cfg.domain_hi[a]
-                col = self.state.position[:, a]
+                col = self.particles.position[:, a]
                 outside = (col < lo) | (col >= hi)
                 if outside.any():
                     col[outside] = lo + np.mod(col[outside] - lo, hi - lo)
@@ -726,7 +735,7 @@ class SPHSolver:
         cfg = self.config
         fl = self._sel
         nf = self.fluid.size
-        speed = np.linalg.norm(self.state.velocity[fl], axis=1).max() if nf else 0.0
+        speed = np.linalg.norm(self.particles.velocity[fl], axis=1).max() if nf else 0.0
         c0 = self.materials.reference_sound_speed.max()
         coefficient = cfg.cfl * speed / c0
         mode = np.empty(nf, dtype=np.int64)
@@ -734,7 +743,7 @@ class SPHSolver:
         shifting.classify(r["indicator"], r["grad_indicator"], np.zeros(nf, dtype=np.bool_),
                           np.zeros((nf, 3)), mode, normal)
         out = np.empty((nf, 3))
-        h = self.state.smoothing_length[fl]
+        h = self.particles.smoothing_length[fl]
         shifting.displacement(r["shift_sum"], h, coefficient, mode, normal,
                               h / cfg.h_over_dx, cfg.max_shift_fraction, out)
         return out[:, :self.dim]
@@ -744,17 +753,18 @@ class SPHSolver:
         state (the cache is dropped wherever the state changes, with ``_stage1``)."""
         if self._fields is not None:
             return self._fields
-        s = self.state
+        s = self.particles
         fl = self._sel
         p = s.pressure.copy()
         if isinstance(fl, slice):
             _eos_pressure(s.material, self.materials.kinds, self.materials.params,
                           s.density, s.internal_energy, p)
         else:
-            tmp_p = np.empty(fl.size)
-            _eos_pressure(s.material[fl], self.materials.kinds, self.materials.params,
-                          s.density[fl], s.internal_energy[fl], tmp_p)
-            p[fl] = tmp_p
+            rows = self._eos_rows
+            tmp_p = np.empty(rows.size)
+            _eos_pressure(s.material[rows], self.materials.kinds, self.materials.params,
+                          s.density[rows], s.internal_energy[rows], tmp_p)
+            p[rows] = tmp_p
         self._fields = {"position": _pad3(s.position), "velocity": _pad3(s.velocity),
                         "density": s.density, "pressure": p,
                         "internal_energy": s.internal_energy, "mass": s.mass,
@@ -762,50 +772,111 @@ class SPHSolver:
                         "kind": s.kind}
         return self._fields
 
-    def probe(self, points):
-        """Shepard-interpolated fluid pressure at ``points`` (m, 3) [Pa]; periodic and
-        mirror images take part, so a probe on a symmetry plane sees a full support."""
-        s = self.state
+    def _sampling_sources(self, points, query_h):
+        """Sources for sampling at ``points`` (solver coordinates, (m, 3)): the fluid and
+        buffer particles within reach of a point or of its mirror images (all of them for
+        many points or periodic axes), then their images.  Returns (positions (N, 3), h,
+        volumes, particle row of each source, velocity sign (N, 3))."""
+        s = self.particles
         cfg = self.config
         dim = self.dim
-        fl = self.fluid
-        f = self.fields()
-        pts = np.ascontiguousarray(np.asarray(points, float).reshape(-1, 3)[:, :dim])
-        h_all = s.smoothing_length[fl]
-        h_max = h_all.max()
-        qh = np.full(pts.shape[0], np.median(h_all))
-        if not any(cfg.periodic[:dim]):
-            # only particles within a support of a point or of its mirror images can take
-            # part (the same neighbours as a search over all of them)
-            reach = _mirrored_points(pts, cfg.domain_lo[:dim], cfg.domain_hi[:dim],
-                                     cfg.mirror_lo[:dim], cfg.mirror_hi[:dim])
-            near = fl[_near_any(np.ascontiguousarray(s.position[fl]), reach, SUPPORT * h_max)]
+        rows = self._eos_rows
+        h_max = max(float(s.smoothing_length[rows].max()), float(query_h))
+        if points.shape[0] <= FEW_POINTS and not any(cfg.periodic[:dim]):
+            # few points (gauges): only particles within a support of a point or of its
+            # reflections can take part
+            reach = _mirrored_points(points[:, :dim], cfg.domain_lo[:dim],
+                                     cfg.domain_hi[:dim], cfg.mirror_lo[:dim],
+                                     cfg.mirror_hi[:dim])
+            near = rows[_near_any(np.ascontiguousarray(s.position[rows]), reach,
+                                  SUPPORT * h_max)]
             if near.size:
-                fl = near
-        x = s.position[fl]
-        h = s.smoothing_length[fl]
-        pressure = f["pressure"][fl]
-        volume = self._weights(s.mass[fl], s.density[fl], x)
+                rows = near
+        x = s.position[rows]
+        h = s.smoothing_length[rows]
+        volume = self._weights(s.mass[rows], s.density[rows], x)
+        sign = np.ones((rows.size, 3))
         if any(cfg.periodic[:dim]) or any(cfg.mirror_lo[:dim]) or any(cfg.mirror_hi[:dim]):
-            src, img_pos, _ = build_images(x, cfg.domain_lo[:dim], cfg.domain_hi[:dim],
-                                           cfg.periodic[:dim], cfg.mirror_lo[:dim],
-                                           cfg.mirror_hi[:dim], SUPPORT * h_max)
+            src, img_pos, img_sign = build_images(x, cfg.domain_lo[:dim], cfg.domain_hi[:dim],
+                                                  cfg.periodic[:dim], cfg.mirror_lo[:dim],
+                                                  cfg.mirror_hi[:dim], SUPPORT * h_max)
             x = np.concatenate([x, img_pos])
             h = np.concatenate([h, h[src]])
-            pressure = np.concatenate([pressure, pressure[src]])
             volume = np.concatenate([volume, volume[src]])
-        x3 = _pad3(x)
-        off, nb = self._search(_pad3(pts), qh, x3, h)
-        out = np.empty(pts.shape[0])
-        operators.shepard_interpolation(off, nb, _pad3(pts), qh, x3, volume, h, dim,
-                                        np.ones(x.shape[0], dtype=np.bool_), pressure, out)
-        return out
+            sign = np.concatenate([sign, _pad3(img_sign, fill=1.0)])
+            rows = np.concatenate([rows, rows[src]])
+        return _pad3(x), h, volume, rows, sign
+
+    def _sampling_lists(self, points):
+        """(points in solver coordinates, their h, sources, neighbour lists)."""
+        s = self.particles
+        q = solver_coordinates(points, self.dim, self.config.axisymmetric)
+        qh = np.full(q.shape[0], np.median(s.smoothing_length[self._eos_rows]))
+        x3, h, volume, rows, sign = self._sampling_sources(q, qh[0] if qh.size else 0.0)
+        offsets, neighbours = self._search(q, qh, x3, h)
+        return q, qh, x3, h, volume, rows, sign, offsets, neighbours
+
+    def sample(self, points, names=("pressure",)):
+        """``{name: array}`` at 3D ``points`` (m, 3) for names in
+        ``core.protocol.SAMPLE_NAMES``: linear MLS over the fluid and buffer particles in
+        reach (``sph.sampling``; NaN where none is), the material of the nearest one (-1
+        where none is).  Axisymmetric runs map points to r = hypot(x, z), z = y."""
+        names = tuple(names)
+        unknown = [n for n in names if n not in SAMPLE_NAMES]
+        if unknown:
+            raise ValueError(f"cannot sample {unknown}: known quantities are {SAMPLE_NAMES}")
+        s = self.particles
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        q, qh, x3, h, volume, rows, sign, offsets, neighbours = self._sampling_lists(points)
+        include = np.ones(rows.size, dtype=np.bool_)
+        out = {}
+        scalars = [n for n in names if n in ("pressure", "density", "internal_energy",
+                                             "sound_speed")]
+        if scalars or "velocity" in names:
+            unique, inverse = np.unique(rows, return_inverse=True)
+            p = np.empty(unique.size)
+            c = np.empty(unique.size)
+            _equation_of_state(s.material[unique], self.materials.kinds, self.materials.params,
+                               s.density[unique], s.internal_energy[unique], p, c)
+            source = {"pressure": p[inverse], "density": s.density[rows],
+                      "internal_energy": s.internal_energy[rows], "sound_speed": c[inverse]}
+            columns = [source[n] for n in scalars]
+            if "velocity" in names:
+                v3 = _pad3(s.velocity[rows]) * sign
+                columns += [v3[:, 0], v3[:, 1], v3[:, 2]]
+            values = np.empty((q.shape[0], len(columns)))
+            mls_interpolate(offsets, neighbours, q, qh, x3, volume, h, self.dim, include,
+                            np.ascontiguousarray(np.stack(columns, axis=1)), values)
+            for k, n in enumerate(scalars):
+                out[n] = values[:, k].copy()
+            if "velocity" in names:
+                out["velocity"] = cartesian_velocity(points, values[:, len(scalars):],
+                                                     self.config.axisymmetric)
+        if "material" in names:
+            _, nearest = self._coverage(q, qh, x3, h, volume, offsets, neighbours)
+            out["material"] = np.where(nearest >= 0, s.material[rows[nearest]], -1)
+        return {n: out[n] for n in names}
+
+    def _coverage(self, q, qh, x3, h, volume, offsets, neighbours):
+        coverage = np.empty(q.shape[0])
+        nearest = np.empty(q.shape[0], dtype=np.int64)
+        coverage_and_nearest(offsets, neighbours, q, qh, x3, volume, h, self.dim,
+                             np.ones(x3.shape[0], dtype=np.bool_), coverage, nearest)
+        return coverage, nearest
+
+    def owns(self, points):
+        """True where the fluid and buffer particles cover the point: the kernel sum of
+        their volumes there is at least ``sampling.COVERAGE``."""
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        q, qh, x3, h, volume, _, _, offsets, neighbours = self._sampling_lists(points)
+        coverage, _ = self._coverage(q, qh, x3, h, volume, offsets, neighbours)
+        return coverage >= COVERAGE
 
     def is_sound(self, min_pressure):
         """True when neither ``health`` nor the driver's scan of ``fields`` (non-finite
         values, density <= 0, pressure below ``min_pressure``) would find a problem; one
         numba pass, so those slower checks run only to name what went wrong."""
-        s = self.state
+        s = self.particles
         f = self.fields()
         is_fluid = s.kind == FLUID
         margin = SUPPORT * s.smoothing_length.max()
@@ -815,7 +886,7 @@ class SPHSolver:
             np.asarray(self.config.domain_hi, float)[:self.dim], margin, float(min_pressure)))
 
     def health(self):
-        s = self.state
+        s = self.particles
         fl = self.fluid
         checks = [("density", s.density[fl]), ("internal_energy", s.internal_energy[fl])]
         for name, a in checks:
@@ -841,7 +912,7 @@ class SPHSolver:
         return None
 
     def diagnostics(self):
-        s = self.state
+        s = self.particles
         fl = self.fluid
         m = s.mass[fl]
         v = s.velocity[fl]
