@@ -8,6 +8,10 @@ Library use mirrors the command line::
 """
 __version__ = "0.1.0"
 
+from . import _cache_guard  # noqa: E402
+
+_cache_guard.check()
+
 
 def load_case(case=None, overrides=None):
     """Resolve a built-in case name or a TOML file plus overrides (see hybrid_uwx.io.case);

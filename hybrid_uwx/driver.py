@@ -15,12 +15,16 @@
 At the end it writes ``summary.json``.  ``run(..., resume=True)`` continues from the newest
 valid checkpoint of ``out``: gauge rows and field frames written after that checkpoint are
 discarded and made again, so the same inputs and thread count give the same arrays and
-files as an uninterrupted run.  ``run(..., extra_callbacks=[...])`` adds callbacks (a
-coupler's exchange, a particle manager) before the output callbacks.
+files as an uninterrupted run.  A case's setup module may give callbacks of its own
+(``callbacks(case, solver)``: open boundaries, a particle manager), and
+``run(..., extra_callbacks=[...])`` adds more (a coupler's exchange); they run after
+``Health`` and before the output callbacks.
 """
 import contextlib
 import importlib
 import json
+import tomllib
+from importlib import resources
 import shutil
 import signal
 import threading
@@ -37,7 +41,19 @@ from .io.fields import _atomic_h5
 from .io.gauges import GaugeMismatch, read_gauges
 from .io.records import Progress, now, peak_memory_mb, run_record
 
-__all__ = ["run", "Interrupted"]
+__all__ = ["run", "run_solver", "Interrupted"]
+
+# the run settings every case has (``cases/_common.toml``)
+SETTINGS = ("t_end", "output_dt", "gauge_dt", "checkpoint_every_steps", "checkpoint_every_s",
+            "min_dt", "min_pressure")
+
+
+def default_settings():
+    """The run settings' defaults, as ``cases/_common.toml`` declares them."""
+    table = tomllib.loads(resources.files("hybrid_uwx.cases").joinpath("_common.toml")
+                          .read_text())
+    return {key: spec["default"] for key, spec in table["parameters"].items()
+            if key in SETTINGS and key != "t_end"}
 
 RUN_FILES = ("failure.h5", "summary.json", "run.log", "fields.xdmf", "gauges.csv", "case.toml")
 
@@ -106,37 +122,87 @@ def run(case, out="runs/out", resume=False, quiet=False, extra_callbacks=()):
     """Run ``case`` (a Case, a built-in name or a TOML path) into folder ``out``; with
     ``resume``, continue the run in ``out`` (``case`` is then ignored: the folder's
     case.toml is used).  Returns the summary dict."""
-    with contextlib.ExitStack() as stack:
-        stop = stack.enter_context(StopFlag())
+    with StopFlag() as stop:
         if resume:
             out, case, found = _open_resume(out)
         else:
             if not isinstance(case, Case):
                 case = load_case(case)
             out = _prepare_output(out, fresh=True)
+            found = None
+            (out / "case.toml").write_text(case.to_toml())
         solver, gauges = case.build()
-        names = list(gauges)
-        points = np.array([gauges[n] for n in names], dtype=float).reshape(-1, 3)
-        log = Progress(out / "run.log", case["t_end"], solver.n_items, quiet=quiet)
+        module = importlib.import_module(f"hybrid_uwx.cases.{case.setup}")
+        if hasattr(module, "callbacks"):
+            extra_callbacks = list(module.callbacks(case, solver)) + list(extra_callbacks)
+        settings = {key: case[key] for key in SETTINGS}
+        loop, info, record = _run_folder(solver, out, case.name, settings, gauges,
+                                         extra_callbacks, found, quiet, stop)
+    summary = _summary(solver, loop, info, record, out, gauges,
+                       {"case": case.name, "case_sha256": case.digest()})
+    times, table = read_gauges(out / "gauges.csv")
+    if hasattr(module, "summarize"):
+        summary["gauges"] = module.summarize(case, times, table, gauges, summary["gauges"])
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    if not quiet:
+        print(f"hybrid-uwx: {case.name} finished: {loop.step} steps, t = {solver.time:.6g} s "
+              f"in {loop.wall_s():.1f} s; output in {out}")
+    return summary
+
+
+def run_solver(solver, out, t_end, gauges=None, name="run", resume=False, quiet=True,
+               extra_callbacks=(), **settings):
+    """Run any solver (``core.protocol.Solver``) into folder ``out`` with the callbacks of
+    a case run: gauges ``{name: (x, y, z)}``, frames, checkpoints, health, progress and
+    ``summary.json``; ``settings`` are the run settings of a case (``SETTINGS``: t_end
+    aside, output_dt, gauge_dt, checkpoint_every_steps, checkpoint_every_s, min_dt,
+    min_pressure), defaulting to those of ``_common.toml``.  With ``resume``, ``solver``
+    (built as for the first run) continues from the newest valid checkpoint of ``out``.
+    Returns the summary dict."""
+    unknown = sorted(set(settings) - set(SETTINGS))
+    if unknown:
+        raise TypeError(f"unknown run settings {unknown}; known: {SETTINGS}")
+    resolved = dict(default_settings(), **settings, t_end=float(t_end))
+    with StopFlag() as stop:
+        out = _prepare_output(out, fresh=not resume)
+        found = None
+        if resume:
+            found = ckpt.latest_checkpoint(out, set_aside=True)
+            if found is None:
+                raise UserError(f"cannot resume: no valid checkpoint in "
+                                f"'{out / ckpt.CHECKPOINT_DIR}'")
+        loop, info, record = _run_folder(solver, out, name, resolved, dict(gauges or {}),
+                                         extra_callbacks, found, quiet, stop)
+    summary = _summary(solver, loop, info, record, out, dict(gauges or {}), {"case": name})
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
+def _run_folder(solver, out, name, settings, gauges, extra_callbacks, found, quiet, stop):
+    """Compose the loop of a run folder, start or restore it, and step it to the end."""
+    names = list(gauges)
+    points = np.array([gauges[n] for n in names], dtype=float).reshape(-1, 3)
+    record = run_record()
+    info = callbacks.RunInfo(record["threads"])
+    with contextlib.ExitStack() as stack:
+        log = Progress(out / "run.log", settings["t_end"], solver.n_items, quiet=quiet)
         stack.callback(log.close)
-        record = run_record()
-        info = callbacks.RunInfo(record["threads"])
-        gauge_callback = callbacks.Gauges(points, names, case["gauge_dt"], run_dir=out)
+        gauge_callback = callbacks.Gauges(points, names, settings["gauge_dt"], run_dir=out)
         stack.callback(gauge_callback.close)
         loop = TimeLoop(
-            solver, case["t_end"],
-            [info, callbacks.Health(case["min_pressure"]), *extra_callbacks, gauge_callback,
-             callbacks.Frames(out, case["output_dt"]), callbacks.Progress(log),
-             callbacks.Checkpoints(out, case["checkpoint_every_steps"],
-                                   case["checkpoint_every_s"], stop)],
-            min_dt=case["min_dt"], fail=_failure_handler(out, log),
-            diagnose=lambda s: callbacks.state_problem(s, case["min_pressure"]))
-        if resume:
-            _restore(out, case, loop, found, record, log)
+            solver, settings["t_end"],
+            [info, callbacks.Health(settings["min_pressure"]), *extra_callbacks,
+             gauge_callback, callbacks.Frames(out, settings["output_dt"]),
+             callbacks.Progress(log),
+             callbacks.Checkpoints(out, settings["checkpoint_every_steps"],
+                                   settings["checkpoint_every_s"], stop)],
+            min_dt=settings["min_dt"], fail=_failure_handler(out, log),
+            diagnose=lambda s: callbacks.state_problem(s, settings["min_pressure"]))
+        if found is not None:
+            _restore(out, name, loop, found, record, log)
         else:
-            (out / "case.toml").write_text(case.to_toml())
-            log.message(f"running {case.name}: {solver.n_items} items, "
-                        f"t_end = {case['t_end']:g} s, output in {out}")
+            log.message(f"running {name}: {solver.n_items} items, "
+                        f"t_end = {settings['t_end']:g} s, output in {out}")
             loop.start()
         if not loop.finished:
             log.begin(loop.step, solver.time)
@@ -145,15 +211,10 @@ def run(case, out="runs/out", resume=False, quiet=False, extra_callbacks=()):
             except Interrupted as err:
                 log.message(str(err), echo=False)
                 raise
-    summary = _summary(case, solver, loop, info.state, record, out, names, gauges)
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
-    if not quiet:
-        print(f"hybrid-uwx: {case.name} finished: {loop.step} steps, t = {solver.time:.6g} s "
-              f"in {loop.wall_s():.1f} s; output in {out}")
-    return summary
+    return loop, info, record
 
 
-def _restore(out, case, loop, found, record, log):
+def _restore(out, name, loop, found, record, log):
     """Continue from a checkpoint: solver state, loop and callback states (frames and
     gauge rows up to it)."""
     path, solver_state, state = found
@@ -166,10 +227,10 @@ def _restore(out, case, loop, found, record, log):
     info.state["resumed"].append({"from": path.name, "step": loop.step, "at": now(),
                                   "threads": record["threads"]})
     if loop.finished:
-        log.message(f"{case.name} in {out} had already finished at step {loop.step}, "
+        log.message(f"{name} in {out} had already finished at step {loop.step}, "
                     f"t = {loop.solver.time:.6g} s; summary written again")
         return
-    log.message(f"resumed {case.name} from {path.name} at step {loop.step}, "
+    log.message(f"resumed {name} from {path.name} at step {loop.step}, "
                 f"t = {loop.solver.time:.6g} s")
     if info.state.get("threads") != record["threads"]:
         log.message(f"warning: the run began with {info.state.get('threads')} threads and "
@@ -201,26 +262,25 @@ def _conservation(d0, d1):
             "initial": d0, "final": d1}
 
 
-def _summary(case, solver, loop, info, record, out, names, gauges):
-    summary = {"case": case.name, "case_sha256": case.digest(),
-               "n_particles": solver.n_items, "n_items": solver.n_items,
-               "n_steps": loop.step, "t_end": solver.time, "wall_s": loop.wall_s(),
-               "threads": record["threads"], "version": record["version"],
-               "git_commit": record["git_commit"], "dependencies": record["dependencies"],
-               "host": record["host"], "threading_layer": record["threading_layer"],
-               "started": info["started"], "finished": now(), "resumed": info["resumed"],
-               "peak_memory_mb": peak_memory_mb(), "record": record,
-               "conservation": _conservation(info["diag0"], solver.diagnostics())}
-    times, table = read_gauges(out / "gauges.csv")
-    module = importlib.import_module(f"hybrid_uwx.cases.{case.setup}")
+def _summary(solver, loop, info, record, out, gauges, head):
+    summary = dict(head)
+    summary.update({
+        "n_particles": solver.n_items, "n_items": solver.n_items,
+        "n_steps": loop.step, "t_end": solver.time, "wall_s": loop.wall_s(),
+        "threads": record["threads"], "version": record["version"],
+        "git_commit": record["git_commit"], "dependencies": record["dependencies"],
+        "host": record["host"], "threading_layer": record["threading_layer"],
+        "started": info.state["started"], "finished": now(),
+        "resumed": info.state["resumed"], "peak_memory_mb": peak_memory_mb(),
+        "record": record,
+        "conservation": _conservation(info.state["diag0"], solver.diagnostics())})
+    _, table = read_gauges(out / "gauges.csv")
     gauge_summary = {}
-    for name in names:
-        # a probe with no fluid in reach reads NaN; the peak is over the samples it had
+    for name in gauges:
+        # a gauge with no fluid in reach reads NaN; the peak is over the samples it had
         p = table[f"{name}_pressure_pa"]
         p = p[np.isfinite(p)]
         gauge_summary[name] = {"position_m": list(map(float, gauges[name])),
                                "peak_pa": float(p.max()) if p.size else None}
-    if hasattr(module, "summarize"):
-        gauge_summary = module.summarize(case, times, table, gauges, gauge_summary)
     summary["gauges"] = gauge_summary
     return summary

@@ -59,9 +59,9 @@ def test_frames_are_written_every_output_dt_and_the_index_matches_the_files(cli_
     # the last frame is the final state of the final checkpoint
     solver, driver = read_checkpoint(checkpoint_paths(cli_run)[-1])
     last = frames[-1][1]
-    dim = solver["state/position"].shape[1]
-    assert np.array_equal(last["position"][:, :dim], solver["state/position"])
-    assert np.array_equal(last["density"], solver["state/density"])
+    dim = solver["particles/position"].shape[1]
+    assert np.array_equal(last["position"][:, :dim], solver["particles/position"])
+    assert np.array_equal(last["density"], solver["particles/density"])
     assert driver["finished"] and frames[-1][0] == solver["time"]
 
 
@@ -202,7 +202,7 @@ def test_failure_in_process_leaves_the_last_good_checkpoint_and_the_failing_stat
     assert "step 6," in message and "t = " in message and "particle " in message
     assert quantity in message and "checkpoint_000000004.h5" in message
     solver_state, driver = read_checkpoint(checkpoint_paths(tmp_path / "run")[-1])
-    assert driver["step"] == 4 and np.isfinite(solver_state["state/density"]).all()
+    assert driver["step"] == 4 and np.isfinite(solver_state["particles/density"]).all()
     with h5py.File(tmp_path / "run" / "failure.h5", "r") as f:
         assert f.attrs["step"] == 6
         density, velocity, position = f["density"][()], f["velocity"][()], f["position"][()]

@@ -57,7 +57,7 @@ def test_lists_kept_within_every_particles_skin_hold_every_pair_in_reach(dim):
     from scipy.spatial import cKDTree
 
     from hybrid_uwx.sph.neighbours import find_neighbours
-    from hybrid_uwx.sph.step_kernels import within_skin
+    from hybrid_uwx.sph.particle_checks import within_skin
 
     rng = np.random.default_rng(7 + dim)
     n = 900 if dim == 2 else 1500

@@ -1,11 +1,11 @@
-"""Pressure probes (``SPHSolver.probe``) against a brute-force Shepard sum.
+"""Gauge sampling (``SPHSolver.sample``, FV ``probe``) against brute-force sums.
 
-The probe searches only the particles within one largest support of a probe point or of its
+The SPH sample searches only the particles within one largest support of a point or of its
 mirror images, and builds images of those only.  The reference here takes every fluid
 particle and its reflections in both symmetry lines of the (r, z) half-plane (r = 0, z = 0),
 all pairs from scipy's k-d tree within h_q + h_j, the kernel at (h_q + h_j)/2 and the
-meridian-area weights, h_q the median h of the fluid particles: the same sum written
-without any of the probe's shortcuts.
+meridian-area weights, h_q the median h of the fluid particles, and solves the linear
+weighted least-squares fit with numpy: the same fit written without any of the shortcuts.
 """
 import numpy as np
 import pytest
@@ -16,7 +16,7 @@ from hybrid_uwx.sph import axisymmetric
 from hybrid_uwx.sph.kernels import kernel_value
 
 
-def test_probe_equals_a_brute_force_shepard_sum_with_mirror_images():
+def test_sph_sample_equals_a_brute_force_linear_fit_with_mirror_images():
     solver, gauges = load_case("undex-axisym", ["dx=0.005", "size=0.34",
                                                 "sponge_width=0.02",
                                                 "gauge_standoffs=7,"]).build()
@@ -26,8 +26,9 @@ def test_probe_equals_a_brute_force_shepard_sum_with_mirror_images():
     fl = solver.fluid
     assert s.smoothing_length[fl].max() > 1.5 * s.smoothing_length[fl].min()
     points = np.array(list(gauges.values()) + [[0.0, 0.0, 0.0], [0.002, 0.03, 0.0],
-                                               [0.05, 0.001, 0.0]], float)
-    probed = solver.probe(points)
+                                               [0.05, 0.001, 0.0], [0.02, 0.01, 0.015]],
+                      float)
+    sampled = solver.sample(points, ("pressure",))["pressure"]
 
     x = s.position[fl, :2]
     h = s.smoothing_length[fl]
@@ -38,15 +39,19 @@ def test_probe_equals_a_brute_force_shepard_sum_with_mirror_images():
     source_h, source_p, source_area = (np.tile(a, len(signs)) for a in (h, p, area))
     probe_h = np.median(h)
     tree = cKDTree(source_x)
-    for point, value in zip(points[:, :2], probed):
+    meridian = np.stack([np.hypot(points[:, 0], points[:, 2]), points[:, 1]], axis=1)
+    for point, value in zip(meridian, sampled):
         near = np.array(tree.query_ball_point(point, probe_h + source_h.max()))
         distance = np.linalg.norm(source_x[near] - point, axis=1)
         inside = distance < probe_h + source_h[near]
         j = near[inside]
         weight = np.array([kernel_value(r, 0.5 * (probe_h + hj), 2)
                            for r, hj in zip(distance[inside], source_h[j])]) * source_area[j]
-        np.testing.assert_allclose(value, np.sum(weight * source_p[j]) / np.sum(weight),
-                                   rtol=1e-12)
+        basis = np.column_stack([np.ones(j.size), (source_x[j] - point) / probe_h])
+        coefficients = np.linalg.solve(basis.T @ (weight[:, None] * basis),
+                                       basis.T @ (weight * source_p[j]))
+        expected = np.clip(coefficients[0], source_p[j].min(), source_p[j].max())
+        np.testing.assert_allclose(value, expected, rtol=1e-9)
 
 
 @pytest.mark.parametrize("geometry", ["spherical", "axisymmetric", "planar2d", "planar3d"])

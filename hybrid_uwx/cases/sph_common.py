@@ -46,7 +46,7 @@ def config(case, dim, lo, hi, gravity=(0.0, 0.0, 0.0), **extra):
                      cfl=case["cfl"], time_scheme=case["time_scheme"], gravity=g,
                      shifting=case["shifting"],
                      max_shift_fraction=case["max_shift"],
-                     no_slip=case["wall_slip"] == "no-slip", **extra)
+                     no_slip=case["wall_slip"] == "no-slip", seed=case["seed"], **extra)
 
 
 def tank_solver(case, fluid, tank_lo, tank_hi, walls, gravity, density_of, domain_hi=None):

@@ -73,7 +73,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..eos.core import pressure as eos_pressure, pressure_and_sound_speed
-from . import axisymmetric, far_field, operators, shifting, step_kernels
+from . import axisymmetric, far_field, operators, shifting, particle_checks
 from .adaptive_search import find_neighbours_adaptive
 from .equations import fluid_rates, fluid_rates_pairs, inverse_kernel_values
 from .kernels import SUPPORT
@@ -312,7 +312,7 @@ class SPHSolver:
         skin, h_i (1 + s_i), and keeps the lists; the step's later evaluations (``reuse``)
         take them again, with the images moved with their sources, when no pair can have
         come into reach since: every particle's displacement plus the growth of its h
-        stays within the skin of its own support (``step_kernels.within_skin``).  Pairs
+        stays within the skin of its own support (``particle_checks.within_skin``).  Pairs
         beyond the support carry zero kernel weight in every pair loop, so the lists only
         have to hold all pairs.  The skin s_i is PAIR_SKIN plus SKIN_MARGIN times the
         particle's excursion over the last step (|x_new - x_old| + the growth of h) over
@@ -324,7 +324,7 @@ class SPHSolver:
         kept = self._pairs
         if reuse and kept is not None:
             x0, h0, skin, src, img_sign, img_shift, offsets, neighbours = kept
-            if step_kernels.within_skin(x, x0, h, h0, skin):
+            if particle_checks.within_skin(x, x0, h, h0, skin):
                 img_pos = x[src] * img_sign + img_shift
                 X = np.concatenate([_pad3(x), _pad3(img_pos)])
                 return src, img_sign, img_pos, X, offsets, neighbours
@@ -602,7 +602,7 @@ class SPHSolver:
         scale = cfg.viscosity_scale if cfg.viscosity_form == "monaghan" else 1.0
         alpha = cfg.alpha * scale
         beta = cfg.beta * scale
-        bound, acc = step_kernels.step_bound(fl, h, r["c"], self.particles.velocity, r["max_mu"],
+        bound, acc = particle_checks.step_bound(fl, h, r["c"], self.particles.velocity, r["max_mu"],
                                              r["dv"], alpha, beta)
         dt_cv = cfg.cfl * bound
         dt_f = 0.25 * np.sqrt(h[self._sel].min() / acc) if acc > 0 else np.inf
@@ -769,7 +769,7 @@ class SPHSolver:
                         "density": s.density, "pressure": p,
                         "internal_energy": s.internal_energy, "mass": s.mass,
                         "smoothing_length": s.smoothing_length, "material": s.material,
-                        "kind": s.kind}
+                        "kind": s.kind, "id": s.id}
         return self._fields
 
     def _sampling_sources(self, points, query_h):
@@ -880,7 +880,7 @@ class SPHSolver:
         f = self.fields()
         is_fluid = s.kind == FLUID
         margin = SUPPORT * s.smoothing_length.max()
-        return bool(step_kernels.is_sound(
+        return bool(particle_checks.is_sound(
             is_fluid, s.position, s.velocity, s.density, s.internal_energy, f["pressure"],
             s.mass, s.smoothing_length, np.asarray(self.config.domain_lo, float)[:self.dim],
             np.asarray(self.config.domain_hi, float)[:self.dim], margin, float(min_pressure)))

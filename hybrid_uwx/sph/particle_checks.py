@@ -1,5 +1,5 @@
-"""Per-particle loops of the time step that are not pair sums: the time-step bound, the
-test that the kept pair lists still hold every pair in reach, and the soundness check of a
+"""Per-particle checks of a step that are not pair sums: the time-step bound, the test
+that the kept pair lists still hold every pair in reach, and the soundness check of a
 state.
 
 Each is one pass over structure-of-arrays data in numba, in place of chains of numpy
