@@ -7,6 +7,7 @@ from hybrid_uwx.eos import IDEAL_GAS, ideal_gas_params
 from hybrid_uwx.eos.core import MIE_GRUNEISEN, mie_gruneisen_params
 from hybrid_uwx.fv import Boundary, FVSolver, box_mesh, line_mesh
 from hybrid_uwx.fv.shocktube import make_shocktube
+from fv_reference_loop import ReferenceLoop
 from test_fv_geometry import MATERIALS, MESHES, _simple_wave
 from test_fv_shocktube import RESOLUTIONS, _contact_window, _observed_order
 
@@ -47,10 +48,11 @@ def test_fused_rk2_step_equals_reference_loops(case, characteristic):
         kind, params, rho0, p0 = IDEAL_GAS, ideal_gas_params(), 1.0, 1.0
     fused = _blast(mesh, kind, params, rho0, p0, characteristic=characteristic)
     ref = _blast(mesh, kind, params, rho0, p0, characteristic=characteristic)
+    reference = ReferenceLoop(ref)
     for _ in range(6):
         dt = fused.stable_dt()
         fused.advance(dt)
-        ref.advance_reference(dt)
+        reference.advance(dt)
     scale = np.max(np.abs(ref.U), axis=(1, 2, 3))[:, None, None, None]
     err = np.max(np.abs(mesh.interior(fused.U - ref.U) / scale))
     assert err < (1e-8 if characteristic else 1e-13)

@@ -12,8 +12,6 @@ through the fused line sweeps of ``fast_sweep.py``:
   with the sweep order reversed every step (x y z, z y x, ...: Strang splitting over a pair of
   steps), CFL on the largest single-direction (|u_d| + c)/dx_d.  In 1D it is plain
   MUSCL-Hancock.  About half the work per step of "rk2" and a step up to twice as long in 2D.
-
-``kernels.py`` holds the unfused reference loops (``_residual``), kept for checks.
 """
 import numpy as np
 from scipy.interpolate import RegularGridInterpolator
@@ -111,7 +109,6 @@ class FVSolver:
         self._U1 = np.zeros(shape if not self._split else (self.nvar, 1, 1, 1))
         self._R = np.zeros(shape if not self._split and self.ndim > 1
                            else (self.nvar, 1, 1, 1))
-        self._reference = None  # arrays of the unfused loops, made on first use
         self._ghost_cache = {}
         self._W_time = None
         self.set_primitive(density, velocity, pressure)
@@ -135,46 +132,6 @@ class FVSolver:
         inner[nd + 1] = (rho * e + 0.5 * rho * kin).reshape(shape)
         self._W_time = None
         self._w_fresh = False
-
-    def _reference_arrays(self):
-        """U0, F, P, A of the unfused loops; A = (c, kappa, chi) per cell for characteristic
-        limiting, an empty array turns it off."""
-        if self._reference is None:
-            shape = self.U.shape
-            full = self.mesh.full_shape
-            self._reference = (np.zeros(shape), np.zeros(shape), np.zeros(shape),
-                               np.zeros(full),
-                               np.zeros((3,) + full if self.characteristic else (0, 1, 1, 1)))
-            if self._U1.shape != shape:
-                self._U1 = np.zeros(shape)
-        self._U0, self._F, self._R, self._P, self._A = self._reference
-
-    def _prepare(self, U, t):
-        """Primitive W, P on interior cells, then every ghost layer, for stage time t."""
-        m = self.mesh
-        self._reference_arrays()
-        kernels.primitives(U, self._W, self._P, self.ndim, m.lo, m.hi, self.kind, self.params)
-        for (axis, side), bc in self.boundaries.items():
-            code = KINDS[bc.kind]
-            if code == CALLBACK:
-                fill_callback(self._W, m, axis, side, bc.callback, t, self.kind, self.params,
-                              self._ghost_cache)
-            else:
-                fill_side(self._W, axis, side, code, self._bc_vectors[(axis, side)],
-                          bc.oblique, self.ndim, m.lo, m.hi, self.kind, self.params)
-        if self._A.shape[0] == 3:
-            kernels.wave_coefficients(self._W, self._A, self.ndim, self.kind, self.params)
-
-    def _residual(self, U, t):
-        """R = L(U): the semi-discrete right-hand side on interior cells."""
-        m = self.mesh
-        self._prepare(U, t)
-        for d in range(self.ndim):
-            kernels.face_fluxes(self._W, self._F, d, self.ndim, m.lo, m.hi, self.limiter,
-                                self.flux_kind, self.kind, self.params, self._A)
-            kernels.add_divergence(self._F, self._R, self._P, d, self.ndim, m.lo, m.hi,
-                                   m.vol, m.area, d == 0)
-        return self._R
 
     # ---- fused sweeps ---------------------------------------------------------------------
     def _rate_factors(self):
@@ -259,20 +216,6 @@ class FVSolver:
         else:
             self._advance_rk2(dt)
         self._w_fresh = False
-        self._steps += 1
-        self.time += dt
-
-    def advance_reference(self, dt):
-        """One SSP-RK2 step through the unfused loops of ``kernels.py`` (checks only)."""
-        m = self.mesh
-        lo, hi = m.lo, m.hi
-        self._w_fresh = False
-        self._reference_arrays()
-        self._U0[...] = self.U
-        R = self._residual(self.U, self.time)
-        kernels.stage_update(self._U1, self._U0, self.U, R, 0.0, 1.0, dt, self.nvar, lo, hi)
-        R = self._residual(self._U1, self.time + dt)
-        kernels.stage_update(self.U, self._U0, self._U1, R, 0.5, 0.5, dt, self.nvar, lo, hi)
         self._steps += 1
         self.time += dt
 
