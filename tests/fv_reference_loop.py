@@ -22,7 +22,7 @@ from numba import njit
 
 from hybrid_uwx.fv.eos_bridge import pressure, sound_speed
 from hybrid_uwx.fv.flux import euler_flux
-from hybrid_uwx.fv.kernels import FIRST_ORDER, limited_slope
+from hybrid_uwx.fv.kernels import FIRST_ORDER, face_state, limited_slope, primitive_state
 
 
 @njit(inline="always", error_model="numpy")
@@ -51,13 +51,12 @@ def primitives(U, W, P, ndim, lo, hi, kind, params):
         for j in range(lo[1], hi[1]):
             for k in range(lo[2], hi[2]):
                 rho = U[0, i, j, k]
-                kin = 0.0
+                u = primitive_state(rho, U[1, i, j, k], U[2, i, j, k] if ndim > 1 else 0.0,
+                                    U[3, i, j, k] if ndim > 2 else 0.0, U[ndim + 1, i, j, k])
+                rhoe = u[3]
                 W[0, i, j, k] = rho
                 for d in range(ndim):
-                    u = U[1 + d, i, j, k] / rho
-                    W[1 + d, i, j, k] = u
-                    kin += u * u
-                rhoe = U[ndim + 1, i, j, k] - 0.5 * rho * kin
+                    W[1 + d, i, j, k] = u[d]
                 W[ndim + 1, i, j, k] = rhoe
                 P[i, j, k] = pressure(kind, params, rho, rhoe / rho)
 
@@ -87,19 +86,6 @@ def _load(W, ndim, i, j, k):
     uy = W[2, i, j, k] if ndim > 1 else 0.0
     uz = W[3, i, j, k] if ndim > 2 else 0.0
     return W[0, i, j, k], ux, uy, uz, W[ndim + 1, i, j, k]
-
-
-@njit(inline="always", error_model="numpy")
-def _state(kind, params, rho, ux, uy, uz, rhoe):
-    """(p, c, E) of a face state; c = -1 flags an inadmissible state."""
-    if not (rho > 0.0):
-        return 0.0, -1.0, 0.0
-    e = rhoe / rho
-    p = pressure(kind, params, rho, e)
-    c = sound_speed(kind, params, rho, e)
-    if not (c > 0.0) or not np.isfinite(p):
-        return p, -1.0, 0.0
-    return p, c, rhoe + 0.5 * rho * (ux * ux + uy * uy + uz * uz)
 
 
 @njit(inline="always", error_model="numpy")
@@ -177,13 +163,13 @@ def face_fluxes(W, F, d, ndim, lo, hi, limiter, flux_kind, kind, params, A):
                     uyl, uyr = _face_pair(a[2], b[2], c[2], q[2], limiter)
                     uzl, uzr = _face_pair(a[3], b[3], c[3], q[3], limiter)
                     el, er = _face_pair(a[4], b[4], c[4], q[4], limiter)
-                pl, cl, tl = _state(kind, params, rl, uxl, uyl, uzl, el)
-                pr, cr, tr = _state(kind, params, rr, uxr, uyr, uzr, er)
+                pl, cl, tl = face_state(kind, params, rl, uxl, uyl, uzl, el)
+                pr, cr, tr = face_state(kind, params, rr, uxr, uyr, uzr, er)
                 if cl < 0.0 or cr < 0.0:
                     rl, uxl, uyl, uzl, el = b
                     rr, uxr, uyr, uzr, er = c
-                    pl, cl, tl = _state(kind, params, rl, uxl, uyl, uzl, el)
-                    pr, cr, tr = _state(kind, params, rr, uxr, uyr, uzr, er)
+                    pl, cl, tl = face_state(kind, params, rl, uxl, uyl, uzl, el)
+                    pr, cr, tr = face_state(kind, params, rr, uxr, uyr, uzr, er)
                 f = euler_flux(flux_kind, rl, uxl, uyl, uzl, pl, cl, tl,
                                rr, uxr, uyr, uzr, pr, cr, tr, nx, ny, nz)
                 F[0, i, j, k] = f[0]

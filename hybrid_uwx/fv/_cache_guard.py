@@ -10,7 +10,7 @@ import pathlib
 
 _PACKAGE = pathlib.Path(__file__).resolve().parent
 # files whose njit functions are called from kernels defined in other files
-_CALLEES = ["flux.py", "eos_bridge.py", "kernels.py", "fast_sweep.py"]
+_CALLEES = ["flux.py", "eos_bridge.py", "kernels.py", "fast_sweep.py", "boundary.py"]
 
 
 def source_hash():

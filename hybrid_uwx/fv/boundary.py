@@ -31,6 +31,7 @@ import numpy as np
 from numba import njit, prange
 
 from .eos_bridge import pressure, sound_speed, specific_energy, specific_energy_array
+from .kernels import cell_index
 from .mesh import NG
 
 OUTFLOW, WALL, SYMMETRY, PERIODIC, PRESCRIBED, NONREFLECTING, CALLBACK = range(7)
@@ -66,16 +67,6 @@ def state_vector(kind, params, state):
     return np.array([rho, vel[0], vel[1], vel[2], rho * e, p, c], dtype=np.float64)
 
 
-@njit(cache=True, inline="always")
-def _index(axis, g, a, b):
-    """(i, j, k) with index g on `axis` and (a, b) on the other two axes in order."""
-    if axis == 0:
-        return g, a, b
-    if axis == 1:
-        return a, g, b
-    return a, b, g
-
-
 @njit(parallel=True, cache=True)
 def fill_side(W, axis, side, bc, sv, oblique, ndim, lo, hi, kind, params):
     """Fill the NG ghost layers of one side (side 0 = low, 1 = high) for bc kinds other than
@@ -87,7 +78,7 @@ def fill_side(W, axis, side, bc, sv, oblique, ndim, lo, hi, kind, params):
         for b in range(lo[o2], hi[o2]):
             for m in range(NG):
                 g = lo[axis] - 1 - m if side == 0 else hi[axis] + m
-                gi, gj, gk = _index(axis, g, a, b)
+                gi, gj, gk = cell_index(axis, g, a, b)
                 if bc == PRESCRIBED:
                     W[0, gi, gj, gk] = sv[0]
                     for d in range(ndim):
@@ -100,7 +91,7 @@ def fill_side(W, axis, side, bc, sv, oblique, ndim, lo, hi, kind, params):
                     s = hi[axis] - 1 - m if side == 0 else lo[axis] + m
                 else:  # wall, symmetry: mirror image
                     s = lo[axis] + m if side == 0 else hi[axis] - 1 - m
-                si, sj, sk = _index(axis, s, a, b)
+                si, sj, sk = cell_index(axis, s, a, b)
                 for v in range(nw):
                     W[v, gi, gj, gk] = W[v, si, sj, sk]
                 if bc == WALL or bc == SYMMETRY:
@@ -108,6 +99,30 @@ def fill_side(W, axis, side, bc, sv, oblique, ndim, lo, hi, kind, params):
                 elif bc == NONREFLECTING:
                     _characteristic(W, gi, gj, gk, si, sj, sk, axis, side, sv, oblique,
                                     ndim, kind, params)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def far_field_state(rho, p, c, dun, du2, ambient_un, oblique, sv):
+    """(p_b, u_nb, rho_b) of the characteristic far-field condition (module docstring) at a
+    boundary face with outward normal n, shared by the structured and face-based solvers.
+
+    Inside state: rho, p, c, its outward normal velocity perturbation u'_n = dun and
+    |u'|^2 = du2; ambient state sv = (rho_a, u_a, rho e_a, p_a, c_a) with outward normal
+    velocity ambient_un = u_a.n.  u_nb is the outward normal velocity of the ghost state; its
+    density follows the isentrope from the cell (u_nb >= 0) or from the ambient state."""
+    cos_t = 1.0
+    if oblique and du2 > (1e-12 * c) ** 2:
+        cos_t = abs(dun) / np.sqrt(du2)
+    z = rho * c
+    w = (p - sv[5]) + z * dun
+    dp_b = w / (1.0 + cos_t)
+    p_b = sv[5] + dp_b
+    un_b = ambient_un + cos_t * dp_b / z
+    if un_b >= 0.0:
+        rho_b = rho + (p_b - p) / (c * c)
+    else:
+        rho_b = sv[0] + (p_b - sv[5]) / (sv[6] * sv[6])
+    return p_b, un_b, max(rho_b, 1e-6 * rho)
 
 
 @njit(cache=True, inline="always")
@@ -123,20 +138,8 @@ def _characteristic(W, gi, gj, gk, si, sj, sk, axis, side, sv, oblique, ndim, ki
         du = W[1 + d, si, sj, sk] - sv[1 + d]
         du2 += du * du
     dun = sign * (W[1 + axis, si, sj, sk] - sv[1 + axis])
-    cos_t = 1.0
-    if oblique and du2 > (1e-12 * c) ** 2:
-        cos_t = abs(dun) / np.sqrt(du2)
-    z = rho * c
-    w = (p - sv[5]) + z * dun
-    dp_b = w / (1.0 + cos_t)
-    p_b = sv[5] + dp_b
-    un_b = sv[1 + axis] + sign * cos_t * dp_b / z
-    W[1 + axis, gi, gj, gk] = un_b
-    if sign * un_b >= 0.0:
-        rho_b = rho + (p_b - p) / (c * c)
-    else:
-        rho_b = sv[0] + (p_b - sv[5]) / (sv[6] * sv[6])
-    rho_b = max(rho_b, 1e-6 * rho)
+    p_b, un_b, rho_b = far_field_state(rho, p, c, dun, du2, sign * sv[1 + axis], oblique, sv)
+    W[1 + axis, gi, gj, gk] = sign * un_b
     W[0, gi, gj, gk] = rho_b
     W[ndim + 1, gi, gj, gk] = rho_b * specific_energy(kind, params, rho_b, p_b)
 

@@ -5,7 +5,7 @@ A sweep in direction d walks every line of cells along d (lines run in parallel:
 writes only its own cells) with a rolling window of three cells in registers: the limited
 slopes and face values of a cell are computed once, the face flux once, and the cell's update
 is written as soon as both of its faces are known.  Velocities are taken in the face frame
-(normal, two tangential), so the flux does no work on the zero components of the normal.
+(normal, two tangential), and the flux of ``flux.py`` sees them with the normal n = (1, 0, 0).
 
 Two time schemes use it (``solver.py``):
 
@@ -30,18 +30,8 @@ import numpy as np
 from numba import njit, prange
 
 from .eos_bridge import pressure_derivatives, pressure_sound_speed
-from .flux import euler_flux_normal
-from .kernels import FIRST_ORDER, limited_slope
-
-
-@njit(cache=True, inline="always")
-def _cell_index(d, s, p1, p2):
-    """(i, j, k) of cell s along axis d on the line (p1, p2) of the other two axes."""
-    if d == 0:
-        return s, p1, p2
-    if d == 1:
-        return p1, s, p2
-    return p1, p2, s
+from .flux import euler_flux
+from .kernels import FIRST_ORDER, cell_index, face_state, limited_slope, primitive_state
 
 
 @njit(cache=True, inline="always")
@@ -126,30 +116,19 @@ def _cell_faces(m, x, q, kind, params, limiter, characteristic, half_nu, geo):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _face_state(kind, params, w):
-    """(p, c, E) of a face state; c = -1 flags an inadmissible state."""
-    rho = w[0]
-    if not (rho > 0.0):
-        return 0.0, -1.0, 0.0
-    p, c = pressure_sound_speed(kind, params, rho, w[4])
-    if not (c > 0.0) or not np.isfinite(p):
-        return p, -1.0, 0.0
-    return p, c, w[4] + 0.5 * rho * (w[1] * w[1] + w[2] * w[2] + w[3] * w[3])
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def _face_flux(flux_kind, kind, params, wl, wr, cell_l, cell_r):
     """Riemann flux between face values wl | wr, first order from the cell values if either
     face value is not admissible."""
-    pl, cl, el = _face_state(kind, params, wl)
-    pr, cr, er = _face_state(kind, params, wr)
+    pl, cl, el = face_state(kind, params, wl[0], wl[1], wl[2], wl[3], wl[4])
+    pr, cr, er = face_state(kind, params, wr[0], wr[1], wr[2], wr[3], wr[4])
     if cl < 0.0 or cr < 0.0:
         wl = cell_l
         wr = cell_r
-        pl, cl, el = _face_state(kind, params, wl)
-        pr, cr, er = _face_state(kind, params, wr)
-    return euler_flux_normal(flux_kind, wl[0], wl[1], wl[2], wl[3], pl, cl, el,
-                             wr[0], wr[1], wr[2], wr[3], pr, cr, er)
+        pl, cl, el = face_state(kind, params, wl[0], wl[1], wl[2], wl[3], wl[4])
+        pr, cr, er = face_state(kind, params, wr[0], wr[1], wr[2], wr[3], wr[4])
+    # face-frame velocities: the normal is the first axis
+    return euler_flux(flux_kind, wl[0], wl[1], wl[2], wl[3], pl, cl, el,
+                      wr[0], wr[1], wr[2], wr[3], pr, cr, er, 1.0, 0.0, 0.0)
 
 
 @njit(cache=True, inline="always")
@@ -189,11 +168,11 @@ def sweep(W, U, U0, R, out, a, b, dt, d, ndim, lo, hi, limiter, flux_kind, chara
         vol_t = vol[o1, p1] * vol[o2, p2]
         area_t = area[3 * d + o1, p1] * area[3 * d + o2, p2]
         s = lo[d] - 1
-        i, j, k = _cell_index(d, s - 1, p1, p2)
+        i, j, k = cell_index(d, s - 1, p1, p2)
         m = _load(W, d, o1, o2, ndim, i, j, k)
-        i, j, k = _cell_index(d, s, p1, p2)
+        i, j, k = cell_index(d, s, p1, p2)
         x = _load(W, d, o1, o2, ndim, i, j, k)
-        i, j, k = _cell_index(d, s + 1, p1, p2)
+        i, j, k = cell_index(d, s + 1, p1, p2)
         q = _load(W, d, o1, o2, ndim, i, j, k)
         half_nu = 0.5 * dt / width[d, s] if hancock else 0.0
         geo = 0.5 * dt * alpha / radius[s] if hancock and d == 0 and alpha != 0.0 else 0.0
@@ -205,7 +184,7 @@ def sweep(W, U, U0, R, out, a, b, dt, d, ndim, lo, hi, limiter, flux_kind, chara
         for f in range(lo[d], hi[d] + 1):
             m = x
             x = q
-            i, j, k = _cell_index(d, f + 1, p1, p2)
+            i, j, k = cell_index(d, f + 1, p1, p2)
             q = _load(W, d, o1, o2, ndim, i, j, k)
             half_nu = 0.5 * dt / width[d, f] if hancock else 0.0
             geo = (0.5 * dt * alpha / radius[f] if hancock and d == 0 and alpha != 0.0
@@ -217,7 +196,7 @@ def sweep(W, U, U0, R, out, a, b, dt, d, ndim, lo, hi, limiter, flux_kind, chara
             if f > lo[d]:
                 # cell f - 1 now has both faces: well-balanced divergence (kernels.py)
                 c = f - 1
-                i, j, k = _cell_index(d, c, p1, p2)
+                i, j, k = cell_index(d, c, p1, p2)
                 inv_v = 1.0 / (vol[d, c] * vol_t)
                 _commit(U, U0, R, out, 0, i, j, k, -(a_hi * flux[0] - a_lo * f_lo[0]) * inv_v,
                         a, b, dt, first, last)
@@ -255,10 +234,10 @@ def primitives_rate(U, W, ndim, lo, hi, kind, params, inv_width, split, want_rat
             inv_w1 = inv_width[1, j] if ndim > 1 else 0.0
             for k in range(lo[2], hi[2]):
                 rho = U[0, i, j, k]
-                ux = U[1, i, j, k] / rho
-                uy = U[2, i, j, k] / rho if ndim > 1 else 0.0
-                uz = U[3, i, j, k] / rho if ndim > 2 else 0.0
-                rhoe = U[ie, i, j, k] - 0.5 * rho * (ux * ux + uy * uy + uz * uz)
+                ux, uy, uz, rhoe = primitive_state(rho, U[1, i, j, k],
+                                                   U[2, i, j, k] if ndim > 1 else 0.0,
+                                                   U[3, i, j, k] if ndim > 2 else 0.0,
+                                                   U[ie, i, j, k])
                 W[0, i, j, k] = rho
                 W[1, i, j, k] = ux
                 if ndim > 1:

@@ -2,10 +2,12 @@
 
 Both fluxes take the two reconstructed face states as (density, velocity vector, pressure,
 sound speed, total energy per volume) and a unit normal n; the velocity is used in vector form
-(normal part u.n, the rest tangential) so the same function serves the structured sweeps
-(n = e_d) and the face-based unstructured loop.  They return the flux through the face in
-direction n as (mass, momentum x, y, z, energy).  The EOS enters only through p and c, which
-the caller obtains from ``hybrid_uwx.eos.pressure`` / ``sound_speed``.
+(normal part u.n, the rest tangential).  They return the flux through the face in direction n
+as (mass, momentum x, y, z, energy).  One function serves every caller: the face-based
+unstructured loop passes Cartesian velocities and the face normal, the structured sweeps pass
+the velocity in the face frame (normal, tangential 1, tangential 2) with n = (1, 0, 0), and
+get the flux in that frame.  The EOS enters only through p and c, which the caller obtains
+from ``hybrid_uwx.eos``.
 """
 from numba import njit
 
@@ -86,67 +88,6 @@ def euler_flux(flux_kind, rl, uxl, uyl, uzl, pl, cl, el, rr, uxr, uyr, uzr, pr, 
                          nx, ny, nz)
     return rusanov_flux(rl, uxl, uyl, uzl, pl, cl, el, rr, uxr, uyr, uzr, pr, cr, er,
                         nx, ny, nz)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def rusanov_flux_normal(rl, ul, vl, wl, pl, cl, el, rr, ur, vr, wr, pr, cr, er):
-    """``rusanov_flux`` in the face frame: u is the normal velocity, (v, w) the tangential
-    ones; returns (mass, normal momentum, tangential momenta v, w, energy)."""
-    s = max(abs(ul) + cl, abs(ur) + cr)
-    ml = rl * ul
-    mr = rr * ur
-    f0 = 0.5 * (ml + mr) - 0.5 * s * (rr - rl)
-    f1 = 0.5 * (ml * ul + pl + mr * ur + pr) - 0.5 * s * (rr * ur - rl * ul)
-    f2 = 0.5 * (ml * vl + mr * vr) - 0.5 * s * (rr * vr - rl * vl)
-    f3 = 0.5 * (ml * wl + mr * wr) - 0.5 * s * (rr * wr - rl * wl)
-    f4 = 0.5 * ((el + pl) * ul + (er + pr) * ur) - 0.5 * s * (er - el)
-    return f0, f1, f2, f3, f4
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def hllc_flux_normal(rl, ul, vl, wl, pl, cl, el, rr, ur, vr, wr, pr, cr, er):
-    """``hllc_flux`` in the face frame (normal velocity u, tangential v, w): the same
-    formulas (Toro 2009 section 10.4, Davis speeds) with n = (1, 0, 0) folded in, so the
-    structured sweeps do no work on the zero components of n.  A uniform state at rest
-    gives (0, p, 0, 0, 0) bit for bit; Rusanov fallback as in ``hllc_flux``."""
-    sl = min(ul - cl, ur - cr)
-    sr = max(ul + cl, ur + cr)
-    dl = rl * (sl - ul)
-    dr = rr * (sr - ur)
-    s_star = (pr - pl + ul * dl - ur * dr) / (dl - dr)
-    if not (sl < s_star < sr):  # also catches NaN
-        return rusanov_flux_normal(rl, ul, vl, wl, pl, cl, el, rr, ur, vr, wr, pr, cr, er)
-    if sl >= 0.0:
-        ml = rl * ul
-        return ml, ml * ul + pl, ml * vl, ml * wl, (el + pl) * ul
-    if sr <= 0.0:
-        mr = rr * ur
-        return mr, mr * ur + pr, mr * vr, mr * wr, (er + pr) * ur
-    if s_star >= 0.0:
-        r, u, v, w, p, e, s = rl, ul, vl, wl, pl, el, sl
-    else:
-        r, u, v, w, p, e, s = rr, ur, vr, wr, pr, er, sr
-    chi = (s - u) / (s - s_star)
-    rs = chi * r
-    if not (rs > 0.0):
-        return rusanov_flux_normal(rl, ul, vl, wl, pl, cl, el, rr, ur, vr, wr, pr, cr, er)
-    dv = s_star - u
-    m = r * u
-    f0 = m + s * (rs - r)
-    f1 = m * u + p + s * (rs * (u + dv) - r * u)
-    f2 = m * v + s * (rs * v - r * v)
-    f3 = m * w + s * (rs * w - r * w)
-    es = chi * (e + dv * (r * s_star + p / (s - u)))
-    f4 = (e + p) * u + s * (es - e)
-    return f0, f1, f2, f3, f4
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def euler_flux_normal(flux_kind, rl, ul, vl, wl, pl, cl, el, rr, ur, vr, wr, pr, cr, er):
-    """Face-frame dispatch: flux_kind 0 = HLLC, 1 = Rusanov."""
-    if flux_kind == 0:
-        return hllc_flux_normal(rl, ul, vl, wl, pl, cl, el, rr, ur, vr, wr, pr, cr, er)
-    return rusanov_flux_normal(rl, ul, vl, wl, pl, cl, el, rr, ur, vr, wr, pr, cr, er)
 
 
 FLUXES = {"hllc": 0, "rusanov": 1}

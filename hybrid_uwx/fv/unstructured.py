@@ -32,10 +32,12 @@ from numba import njit, prange
 
 from hybrid_uwx.eos import energy_from_pressure, pressure_and_sound_speed
 
-from .boundary import Boundary, state_vector
-from .eos_bridge import pressure_array, sound_speed_array, specific_energy_array
+from .boundary import Boundary, far_field_state, state_vector
+from .eos_bridge import (pressure_array, pressure_sound_speed, sound_speed_array,
+                         specific_energy_array)
 from .fipy_mesh import FaceMesh, from_fipy
 from .flux import FLUXES, euler_flux
+from .kernels import face_state, primitive_state
 from .solver import primitive_health, run_to
 
 NVAR = 5
@@ -53,16 +55,13 @@ def primitives(U, W, P, C, kind, params):
     """W = (rho, u_x, u_y, u_z, rho e), P = p, C = c per cell from U."""
     for i in prange(U.shape[0]):
         rho = U[i, 0]
-        ux = U[i, 1] / rho
-        uy = U[i, 2] / rho
-        uz = U[i, 3] / rho
-        rhoe = U[i, 4] - 0.5 * rho * (ux * ux + uy * uy + uz * uz)
+        ux, uy, uz, rhoe = primitive_state(rho, U[i, 1], U[i, 2], U[i, 3], U[i, 4])
         W[i, 0] = rho
         W[i, 1] = ux
         W[i, 2] = uy
         W[i, 3] = uz
         W[i, 4] = rhoe
-        P[i], C[i] = pressure_and_sound_speed(kind, params, rho, rhoe / rho)
+        P[i], C[i] = pressure_sound_speed(kind, params, rho, rhoe)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -140,20 +139,18 @@ def limit_gradients(W, G, cc, fc, face_cells, ptr, cell_faces, limiter, eps2):
 @njit(cache=True, inline="always", error_model="numpy")
 def _face_state(W, G, P, C, i, dx, dy, dz, kind, params):
     """(rho, u_x, u_y, u_z, p, c, E) of cell i extrapolated by dx to a face; the cell
-    average where the extrapolated state is not physical (rho <= 0, c not finite and > 0)."""
+    average where the extrapolated state is not admissible (``kernels.face_state``)."""
     rho = W[i, 0] + G[i, 0, 0] * dx + G[i, 0, 1] * dy + G[i, 0, 2] * dz
     ux = W[i, 1] + G[i, 1, 0] * dx + G[i, 1, 1] * dy + G[i, 1, 2] * dz
     uy = W[i, 2] + G[i, 2, 0] * dx + G[i, 2, 1] * dy + G[i, 2, 2] * dz
     uz = W[i, 3] + G[i, 3, 0] * dx + G[i, 3, 1] * dy + G[i, 3, 2] * dz
     rhoe = W[i, 4] + G[i, 4, 0] * dx + G[i, 4, 1] * dy + G[i, 4, 2] * dz
-    p = 0.0
-    c = 0.0
-    if rho > 0.0:
-        p, c = pressure_and_sound_speed(kind, params, rho, rhoe / rho)
-    if not (c > 0.0 and c < np.inf and p == p):
+    p, c, e_tot = face_state(kind, params, rho, ux, uy, uz, rhoe)
+    if c < 0.0:
         rho, ux, uy, uz, rhoe = W[i, 0], W[i, 1], W[i, 2], W[i, 3], W[i, 4]
         p, c = P[i], C[i]
-    return rho, ux, uy, uz, p, c, rhoe + 0.5 * rho * (ux * ux + uy * uy + uz * uz)
+        e_tot = rhoe + 0.5 * rho * (ux * ux + uy * uy + uz * uz)
+    return rho, ux, uy, uz, p, c, e_tot
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -163,10 +160,8 @@ def _ghost_state(code, rho, ux, uy, uz, p, c, e_tot, nx, ny, nz, sv, oblique, ki
     state.
 
     sv = (rho, u_x, u_y, u_z, rho e, p, c) of the prescribed or ambient state.
-    Nonreflecting (Thompson 1987; Higdon 1986; see boundary.py): outgoing invariant
-    w = p' + Z u'_n kept, p'_b = w / (1 + cos theta), u'_nb = cos theta p'_b / Z,
-    cos theta = |u'_n| / |u'|; tangential velocity from inside; density along the isentrope
-    from the upstream side.
+    Nonreflecting (Thompson 1987; Higdon 1986): ``boundary.far_field_state`` gives p, the
+    normal velocity and the density; tangential velocity from inside.
     """
     if code == WALL:
         un = ux * nx + uy * ny + uz * nz
@@ -183,23 +178,12 @@ def _ghost_state(code, rho, ux, uy, uz, p, c, e_tot, nx, ny, nz, sv, oblique, ki
         duz = uz - sv[3]
         dun = dux * nx + duy * ny + duz * nz
         du2 = dux * dux + duy * duy + duz * duz
-        cos_t = 1.0
-        if oblique and du2 > (1e-12 * c) ** 2:
-            cos_t = abs(dun) / np.sqrt(du2)
-        z = rho * c
-        w = (p - sv[5]) + z * dun
-        dp_b = w / (1.0 + cos_t)
-        p_b = sv[5] + dp_b
-        un_b = sv[1] * nx + sv[2] * ny + sv[3] * nz + cos_t * dp_b / z
+        p_b, un_b, rho_b = far_field_state(rho, p, c, dun, du2,
+                                           sv[1] * nx + sv[2] * ny + sv[3] * nz, oblique, sv)
         un = ux * nx + uy * ny + uz * nz
         ux_b = ux + (un_b - un) * nx
         uy_b = uy + (un_b - un) * ny
         uz_b = uz + (un_b - un) * nz
-        if un_b >= 0.0:
-            rho_b = rho + (p_b - p) / (c * c)
-        else:
-            rho_b = sv[0] + (p_b - sv[5]) / (sv[6] * sv[6])
-        rho_b = max(rho_b, 1e-6 * rho)
         e_b = energy_from_pressure(kind, params, rho_b, p_b)
         p_b, c_b = pressure_and_sound_speed(kind, params, rho_b, e_b)
         return (rho_b, ux_b, uy_b, uz_b, p_b, c_b,
