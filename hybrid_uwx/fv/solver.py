@@ -14,9 +14,8 @@ through the fused line sweeps of ``fast_sweep.py``:
   MUSCL-Hancock.  About half the work per step of "rk2" and a step up to twice as long in 2D.
 """
 import numpy as np
-from scipy.interpolate import RegularGridInterpolator
 
-from . import fast_sweep, kernels
+from . import fast_sweep, kernels, sampling
 from .boundary import Boundary, CALLBACK, KINDS, fill_callback, fill_side, state_vector
 from .eos_bridge import pressure_array, specific_energy_array
 from .flux import FLUXES
@@ -66,12 +65,21 @@ class FVSolver:
     characteristic : limit characteristic amplitudes (default) rather than primitives
     flux : "hllc" (default) or "rusanov"
     time_scheme : "rk2" (default) or "hancock" (module docstring)
+    material : index of the solver's material in a multi-material set-up (0 by default), as
+        reported by ``fields`` and ``sample``
+
+    Attribute ``active``: boolean (n0, n1, n2) mask of the interior cells (``mesh.shape``,
+    C order as ``fields``), all True initially.  Its owner (the coupling) clears the cells
+    another solver covers; ``owns`` then disowns the points in them.  The time step does not
+    read it.
     """
 
     def __init__(self, mesh: StructuredMesh, kind, params, density, velocity, pressure,
                  boundaries=None, cfl=0.5, limiter="mc", flux="hllc", time=0.0,
-                 characteristic=True, time_scheme="rk2"):
+                 characteristic=True, time_scheme="rk2", material=0):
         self.mesh = mesh
+        self.material = int(material)
+        self.active = np.ones(mesh.shape, dtype=bool)
         self.kind = int(kind)
         self.params = np.ascontiguousarray(params, dtype=np.float64)
         self.cfl = float(cfl)
@@ -238,60 +246,49 @@ class FVSolver:
         n = rho.size
         return {"position": self.mesh.cell_positions(), "density": rho, "pressure": p,
                 "velocity": vel, "internal_energy": e,
-                "material": np.zeros(n, dtype=np.int32), "kind": np.zeros(n, dtype=np.int32)}
+                "material": np.full(n, self.material, dtype=np.int32),
+                "kind": np.zeros(n, dtype=np.int32)}
+
+    def sample(self, points, names=("pressure",)):
+        """Fields at points (m, 3): {name: array} for names among "pressure", "density",
+        "velocity", "internal_energy", "sound_speed", "material".
+
+        Points map to mesh coordinates as in ``sampling.py``: planar (x, y, z)[:ndim]; 1D
+        radial r = |x|; axisymmetric (r, z) = (hypot(x, z), y), the y axis being the
+        symmetry axis, so that positions (r, z, 0) map to themselves.  Each scalar is
+        multilinear in the cell-centre values of the 2^ndim cells around the point (the
+        cell values of ``primitive_fields``; p and c are interpolated, not evaluated at the
+        interpolated state), with the point clamped to the first and last interior centres
+        of every axis.  Only those cells are read.  Scalars come back (m,) float64;
+        "velocity" (m, 3) Cartesian at the point (radial components rotated, 0 on the axis);
+        "material" (m,) int64, the solver's ``material``."""
+        names = sampling.check_names(names)
+        pts = sampling.as_points(points)
+        m = self.mesh
+        coords = sampling.solver_coordinates(pts, m.geometry, m.ndim)
+        grids = [np.ascontiguousarray(m.centres[d][m.lo[d]:m.hi[d]]) for d in range(3)]
+        samples = np.empty((len(pts), sampling.N_COLUMNS))
+        sampling.structured_samples(self.U, self.ndim, m.lo, grids[0], grids[1], grids[2],
+                                    coords, self.kind, self.params, samples)
+        return sampling.assemble(pts, m.geometry, names, samples,
+                                 np.full(len(pts), self.material, dtype=np.int64))
+
+    def owns(self, points):
+        """(m,) bool: the point (mapped as in ``sample``) lies in the interior of the mesh,
+        boundary faces included, and the cell holding it is ``active``."""
+        pts = sampling.as_points(points)
+        m = self.mesh
+        coords = sampling.solver_coordinates(pts, m.geometry, m.ndim)
+        index = [np.zeros(len(pts), dtype=np.int64)] * 3
+        inside = np.ones(len(pts), dtype=bool)
+        for d in range(m.ndim):
+            index[d], within = sampling.holding_cells(m.edges[d], coords[:, d])
+            inside &= within
+        return inside & self.active[index[0], index[1], index[2]]
 
     def probe(self, points):
-        """Pressure at points (m, 3), multilinear in cell centres, clamped to the mesh.
-
-        Points map to mesh coordinates: planar (x, y, z) as given; 1D radial r = |x|;
-        axisymmetric (r, z) = (hypot(x, z), y), i.e. the y axis is the symmetry axis and
-        positions (r, z, 0) map to themselves."""
-        pts = np.atleast_2d(np.asarray(points, dtype=float))
-        m = self.mesh
-        geo = m.geometry
-        if geo in ("cylindrical", "spherical"):
-            coords = np.linalg.norm(pts, axis=1)[:, None]
-        elif geo == "axisymmetric":
-            coords = np.stack([np.hypot(pts[:, 0], pts[:, 2]), pts[:, 1]], axis=1)
-        else:
-            coords = pts[:, :m.ndim]
-        grids = [m.centres[d][m.lo[d]:m.hi[d]] for d in range(m.ndim)]
-        coords = np.stack([np.clip(coords[:, d], grids[d][0], grids[d][-1])
-                           for d in range(m.ndim)], axis=1)
-        out = np.empty(len(coords))
-        for g, point in enumerate(coords):
-            # the pressure of the 2^ndim cells around the point only (a probe every step
-            # must not cost a pass over the grid), then multilinear in the cell centres
-            box = []
-            for d in range(m.ndim):
-                i = int(np.clip(np.searchsorted(grids[d], point[d]) - 1, 0,
-                                max(len(grids[d]) - 2, 0)))
-                box.append(slice(i, min(i + 2, len(grids[d]))))
-            index = tuple(slice(b.start + m.lo[d], b.stop + m.lo[d])
-                          for d, b in enumerate(box))
-            index += tuple(slice(0, 1) for _ in range(3 - m.ndim))
-            cells = self.U[(slice(None),) + index].reshape(self.nvar, -1)
-            rho = cells[0]
-            kin = np.zeros_like(rho)
-            for d in range(self.ndim):
-                kin += (cells[1 + d] / rho) ** 2
-            e = cells[self.ndim + 1] / rho - 0.5 * kin
-            values = pressure_array(self.kind, self.params, rho, e).reshape(
-                [b.stop - b.start for b in box])
-            sub = [grids[d][box[d]] for d in range(m.ndim)]
-            if any(len(x) < 2 for x in sub):  # a single cell along an axis
-                keep = [d for d in range(m.ndim) if len(sub[d]) > 1]
-                values = values.reshape([len(sub[d]) for d in keep])
-                if not keep:
-                    out[g] = float(values)
-                    continue
-                sub = [sub[d] for d in keep]
-                point = point[keep]
-            if len(sub) == 1:
-                out[g] = np.interp(point[0], sub[0], values)
-            else:
-                out[g] = RegularGridInterpolator(sub, values)(point[None, :])[0]
-        return out
+        """Pressure at points (m, 3): ``sample(points)["pressure"]``."""
+        return self.sample(points, ("pressure",))["pressure"]
 
     def health(self):
         return primitive_health(*self.primitive_fields(), self.params[-1],

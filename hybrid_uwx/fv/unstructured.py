@@ -29,9 +29,11 @@ residuals through the cell -> faces CSR), so the prange loops have no shared wri
 """
 import numpy as np
 from numba import njit, prange
+from scipy.spatial import cKDTree
 
 from hybrid_uwx.eos import energy_from_pressure, pressure_and_sound_speed
 
+from . import sampling
 from .boundary import Boundary, far_field_state, state_vector
 from .eos_bridge import (pressure_array, pressure_sound_speed, sound_speed_array,
                          specific_energy_array)
@@ -50,18 +52,24 @@ BC_CODES = {"wall": WALL, "symmetry": WALL, "outflow": OUTFLOW, "prescribed": FI
 
 
 # ---- kernels --------------------------------------------------------------------------------
+@njit(cache=True, inline="always", error_model="numpy")
+def _cell_primitives(U, W, P, C, kind, params, i):
+    """W[i] = (rho, u_x, u_y, u_z, rho e), P[i] = p, C[i] = c of cell i from U[i]."""
+    rho = U[i, 0]
+    ux, uy, uz, rhoe = primitive_state(rho, U[i, 1], U[i, 2], U[i, 3], U[i, 4])
+    W[i, 0] = rho
+    W[i, 1] = ux
+    W[i, 2] = uy
+    W[i, 3] = uz
+    W[i, 4] = rhoe
+    P[i], C[i] = pressure_sound_speed(kind, params, rho, rhoe)
+
+
 @njit(parallel=True, cache=True, error_model="numpy")
 def primitives(U, W, P, C, kind, params):
     """W = (rho, u_x, u_y, u_z, rho e), P = p, C = c per cell from U."""
     for i in prange(U.shape[0]):
-        rho = U[i, 0]
-        ux, uy, uz, rhoe = primitive_state(rho, U[i, 1], U[i, 2], U[i, 3], U[i, 4])
-        W[i, 0] = rho
-        W[i, 1] = ux
-        W[i, 2] = uy
-        W[i, 3] = uz
-        W[i, 4] = rhoe
-        P[i], C[i] = pressure_sound_speed(kind, params, rho, rhoe)
+        _cell_primitives(U, W, P, C, kind, params, i)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -71,75 +79,89 @@ def _neighbour(face_cells, f, i):
     return face_cells[f, 1] if a == i else a
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _cell_gradient(W, G, lsq, cc, face_cells, ptr, cell_faces, i):
+    """Least-squares gradient G[i, v] = lsq_i sum_j w_ij (x_j - x_i)(W_j - W_i),
+    w = 1/|dx|^2, over the face neighbours j of cell i."""
+    for v in range(NVAR):
+        for d in range(3):
+            G[i, v, d] = 0.0
+    for k in range(ptr[i], ptr[i + 1]):
+        j = _neighbour(face_cells, cell_faces[k], i)
+        if j < 0:
+            continue
+        dx = cc[j, 0] - cc[i, 0]
+        dy = cc[j, 1] - cc[i, 1]
+        dz = cc[j, 2] - cc[i, 2]
+        w = 1.0 / (dx * dx + dy * dy + dz * dz)
+        for v in range(NVAR):
+            dq = w * (W[j, v] - W[i, v])
+            G[i, v, 0] += dq * dx
+            G[i, v, 1] += dq * dy
+            G[i, v, 2] += dq * dz
+    for v in range(NVAR):
+        b0 = G[i, v, 0]
+        b1 = G[i, v, 1]
+        b2 = G[i, v, 2]
+        for d in range(3):
+            G[i, v, d] = lsq[i, d, 0] * b0 + lsq[i, d, 1] * b1 + lsq[i, d, 2] * b2
+
+
 @njit(parallel=True, cache=True, error_model="numpy")
 def gradients(W, G, lsq, cc, face_cells, ptr, cell_faces):
-    """Least-squares gradients G[i, v] = lsq_i sum_j w_ij (x_j - x_i)(W_j - W_i), w = 1/|dx|^2."""
+    """Least-squares gradients of W in every cell (``_cell_gradient``)."""
     for i in prange(W.shape[0]):
-        for v in range(NVAR):
-            for d in range(3):
-                G[i, v, d] = 0.0
-        for k in range(ptr[i], ptr[i + 1]):
-            j = _neighbour(face_cells, cell_faces[k], i)
-            if j < 0:
-                continue
-            dx = cc[j, 0] - cc[i, 0]
-            dy = cc[j, 1] - cc[i, 1]
-            dz = cc[j, 2] - cc[i, 2]
-            w = 1.0 / (dx * dx + dy * dy + dz * dz)
-            for v in range(NVAR):
-                dq = w * (W[j, v] - W[i, v])
-                G[i, v, 0] += dq * dx
-                G[i, v, 1] += dq * dy
-                G[i, v, 2] += dq * dz
-        for v in range(NVAR):
-            b0 = G[i, v, 0]
-            b1 = G[i, v, 1]
-            b2 = G[i, v, 2]
-            for d in range(3):
-                G[i, v, d] = lsq[i, d, 0] * b0 + lsq[i, d, 1] * b1 + lsq[i, d, 2] * b2
+        _cell_gradient(W, G, lsq, cc, face_cells, ptr, cell_faces, i)
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
-def limit_gradients(W, G, cc, fc, face_cells, ptr, cell_faces, limiter, eps2):
+@njit(cache=True, inline="always", error_model="numpy")
+def _limit_cell_gradient(W, G, cc, fc, face_cells, ptr, cell_faces, limiter, eps2, i):
     """Scale each G[i, v] by its limiter phi in [0, 1]: Barth-Jespersen
     phi = min_f min(1, r_f), r_f = (q_max - q_i)/dq_f or (q_min - q_i)/dq_f, dq_f = G.(x_f - x_i);
     Venkatakrishnan phi_f = (D^2 + eps^2 + 2 dq D) / (D^2 + 2 dq^2 + dq D + eps^2) with
     D = q_max - q_i or q_min - q_i (eps2 per cell)."""
+    for v in range(NVAR):
+        q = W[i, v]
+        q_max = q
+        q_min = q
+        for k in range(ptr[i], ptr[i + 1]):
+            j = _neighbour(face_cells, cell_faces[k], i)
+            if j >= 0:
+                q_max = max(q_max, W[j, v])
+                q_min = min(q_min, W[j, v])
+        phi = 1.0
+        for k in range(ptr[i], ptr[i + 1]):
+            f = cell_faces[k]
+            dq = (G[i, v, 0] * (fc[f, 0] - cc[i, 0]) + G[i, v, 1] * (fc[f, 1] - cc[i, 1])
+                  + G[i, v, 2] * (fc[f, 2] - cc[i, 2]))
+            if dq > 0.0:
+                big = q_max - q
+            elif dq < 0.0:
+                big = q_min - q
+            else:
+                continue
+            if limiter == BARTH_JESPERSEN:
+                phi = min(phi, big / dq)
+            else:
+                num = big * big + eps2[i] + 2.0 * dq * big
+                phi = min(phi, num / (big * big + 2.0 * dq * dq + dq * big + eps2[i]))
+        phi = max(phi, 0.0)
+        for d in range(3):
+            G[i, v, d] *= phi
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def limit_gradients(W, G, cc, fc, face_cells, ptr, cell_faces, limiter, eps2):
+    """Limit the gradient of every cell (``_limit_cell_gradient``)."""
     for i in prange(W.shape[0]):
-        for v in range(NVAR):
-            q = W[i, v]
-            q_max = q
-            q_min = q
-            for k in range(ptr[i], ptr[i + 1]):
-                j = _neighbour(face_cells, cell_faces[k], i)
-                if j >= 0:
-                    q_max = max(q_max, W[j, v])
-                    q_min = min(q_min, W[j, v])
-            phi = 1.0
-            for k in range(ptr[i], ptr[i + 1]):
-                f = cell_faces[k]
-                dq = (G[i, v, 0] * (fc[f, 0] - cc[i, 0]) + G[i, v, 1] * (fc[f, 1] - cc[i, 1])
-                      + G[i, v, 2] * (fc[f, 2] - cc[i, 2]))
-                if dq > 0.0:
-                    big = q_max - q
-                elif dq < 0.0:
-                    big = q_min - q
-                else:
-                    continue
-                if limiter == BARTH_JESPERSEN:
-                    phi = min(phi, big / dq)
-                else:
-                    num = big * big + eps2[i] + 2.0 * dq * big
-                    phi = min(phi, num / (big * big + 2.0 * dq * dq + dq * big + eps2[i]))
-            phi = max(phi, 0.0)
-            for d in range(3):
-                G[i, v, d] *= phi
+        _limit_cell_gradient(W, G, cc, fc, face_cells, ptr, cell_faces, limiter, eps2, i)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _face_state(W, G, P, C, i, dx, dy, dz, kind, params):
-    """(rho, u_x, u_y, u_z, p, c, E) of cell i extrapolated by dx to a face; the cell
-    average where the extrapolated state is not admissible (``kernels.face_state``)."""
+    """(rho, u_x, u_y, u_z, rho e, p, c, E) of cell i extrapolated by (dx, dy, dz) with its
+    gradient; the cell average where the extrapolated state is not admissible
+    (``kernels.face_state``)."""
     rho = W[i, 0] + G[i, 0, 0] * dx + G[i, 0, 1] * dy + G[i, 0, 2] * dz
     ux = W[i, 1] + G[i, 1, 0] * dx + G[i, 1, 1] * dy + G[i, 1, 2] * dz
     uy = W[i, 2] + G[i, 2, 0] * dx + G[i, 2, 1] * dy + G[i, 2, 2] * dz
@@ -150,7 +172,7 @@ def _face_state(W, G, P, C, i, dx, dy, dz, kind, params):
         rho, ux, uy, uz, rhoe = W[i, 0], W[i, 1], W[i, 2], W[i, 3], W[i, 4]
         p, c = P[i], C[i]
         e_tot = rhoe + 0.5 * rho * (ux * ux + uy * uy + uz * uz)
-    return rho, ux, uy, uz, p, c, e_tot
+    return rho, ux, uy, uz, rhoe, p, c, e_tot
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -201,11 +223,11 @@ def face_fluxes(W, G, P, C, cc, fc, fn, face_cells, bc_code, bc_state, oblique, 
         nx = fn[f, 0]
         ny = fn[f, 1]
         nz = fn[f, 2]
-        rl, uxl, uyl, uzl, pl, cl, el = _face_state(
+        rl, uxl, uyl, uzl, _, pl, cl, el = _face_state(
             W, G, P, C, i, fc[f, 0] - cc[i, 0], fc[f, 1] - cc[i, 1], fc[f, 2] - cc[i, 2],
             kind, params)
         if j >= 0:
-            rr, uxr, uyr, uzr, pr, cr, er = _face_state(
+            rr, uxr, uyr, uzr, _, pr, cr, er = _face_state(
                 W, G, P, C, j, fc[f, 0] - cc[j, 0], fc[f, 1] - cc[j, 1], fc[f, 2] - cc[j, 2],
                 kind, params)
         else:
@@ -219,6 +241,96 @@ def face_fluxes(W, G, P, C, cc, fc, fn, face_cells, bc_code, bc_state, oblique, 
         F[f, 2] = f2
         F[f, 3] = f3
         F[f, 4] = f4
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _walk(start, x0, x1, x2, cc, fc, fn, face_cells, ptr, cell_faces, cell_face_sign):
+    """The cell holding the point x, found by walking from cell ``start`` across the face
+    beyond which x lies farthest; -1 when the walk leaves the mesh through an exterior face
+    (or has not arrived after 64 cells).
+
+    A (convex) cell holds x when x lies on the inner side of every face of it,
+    s_f n_f . (x - x_f) <= tol_f, tol_f = 1e-10 |x_f - x_i|_1 (points on a face belong to
+    both cells; the walk keeps the first one it reaches)."""
+    i = start
+    for _ in range(64):
+        worst = 0.0
+        worst_face = -1
+        for k in range(ptr[i], ptr[i + 1]):
+            f = cell_faces[k]
+            beyond = cell_face_sign[k] * (fn[f, 0] * (x0 - fc[f, 0]) + fn[f, 1] * (x1 - fc[f, 1])
+                                          + fn[f, 2] * (x2 - fc[f, 2]))
+            tol = 1e-10 * (abs(fc[f, 0] - cc[i, 0]) + abs(fc[f, 1] - cc[i, 1])
+                           + abs(fc[f, 2] - cc[i, 2]))
+            if beyond - tol > worst:
+                worst = beyond - tol
+                worst_face = f
+        if worst_face < 0:
+            return i
+        i = _neighbour(face_cells, worst_face, i)
+        if i < 0:
+            return -1
+    return -1
+
+
+@njit(cache=True, error_model="numpy")
+def locate(candidates, coords, cc, fc, fn, face_cells, ptr, cell_faces, cell_face_sign, cell,
+           inside):
+    """cell[g], inside[g]: the cell holding coords[g] (mesh coordinates, zero beyond the
+    mesh's dim) and whether there is one.  The walk (``_walk``) starts from each of the
+    candidate cells in turn (nearest centres first, which also covers non-convex domains
+    where one walk leaves the mesh early); a point no walk places takes the first
+    candidate, not inside."""
+    for g in range(coords.shape[0]):
+        found = -1
+        for a in range(candidates.shape[1]):
+            found = _walk(candidates[g, a], coords[g, 0], coords[g, 1], coords[g, 2], cc, fc,
+                          fn, face_cells, ptr, cell_faces, cell_face_sign)
+            if found >= 0:
+                break
+        inside[g] = found >= 0
+        cell[g] = found if found >= 0 else candidates[g, 0]
+
+
+@njit(cache=True, error_model="numpy")
+def reconstruct_at_points(U, W, P, C, G, lsq, eps2, cc, fc, face_cells, ptr, cell_faces,
+                          cell, inside, coords, kind, params, out):
+    """out[g] = (rho, u_x, u_y, u_z, e, p, c) at coords[g]: the linear reconstruction
+    W_i + G_i . (x - x_i) of (rho, u, rho e) in the holding cell i, with the least-squares
+    gradient of the residual (``_cell_gradient``) limited by Barth-Jespersen
+    (``_limit_cell_gradient``), then e = rho e / rho and p, c of the EOS; the cell average
+    where that state is not admissible, or where the point is not inside the mesh.
+    W, P, C, G are scratch arrays of the mesh's size: only cell i and its neighbours are
+    computed."""
+    for g in range(coords.shape[0]):
+        i = cell[g]
+        _cell_primitives(U, W, P, C, kind, params, i)
+        dx = 0.0
+        dy = 0.0
+        dz = 0.0
+        if inside[g]:
+            for k in range(ptr[i], ptr[i + 1]):
+                j = _neighbour(face_cells, cell_faces[k], i)
+                if j >= 0:
+                    _cell_primitives(U, W, P, C, kind, params, j)
+            _cell_gradient(W, G, lsq, cc, face_cells, ptr, cell_faces, i)
+            _limit_cell_gradient(W, G, cc, fc, face_cells, ptr, cell_faces, BARTH_JESPERSEN,
+                                 eps2, i)
+            dx = coords[g, 0] - cc[i, 0]
+            dy = coords[g, 1] - cc[i, 1]
+            dz = coords[g, 2] - cc[i, 2]
+        else:
+            for v in range(NVAR):
+                for d in range(3):
+                    G[i, v, d] = 0.0
+        rho, ux, uy, uz, rhoe, p, c, _ = _face_state(W, G, P, C, i, dx, dy, dz, kind, params)
+        out[g, 0] = rho
+        out[g, 1] = ux
+        out[g, 2] = uy
+        out[g, 3] = uz
+        out[g, 4] = rhoe / rho
+        out[g, 5] = p
+        out[g, 6] = c
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
@@ -307,14 +419,18 @@ class UnstructuredFVSolver:
     flux : "hllc" (default) or "rusanov"
     venkatakrishnan_k : K of eps^2 = (K h)^3
     groups : extra boundary groups for a FiPy mesh (see ``from_fipy``)
+    material : index of the solver's material in a multi-material set-up (0 by default), as
+        reported by ``fields`` and ``sample``
     """
 
     def __init__(self, mesh, kind, params, density, velocity, pressure, boundaries=None,
                  cfl=0.5, limiter="barth_jespersen", flux="hllc", time=0.0,
-                 venkatakrishnan_k=5.0, groups=None):
+                 venkatakrishnan_k=5.0, groups=None, material=0):
         if not isinstance(mesh, FaceMesh):
             mesh = from_fipy(mesh, groups)
         self.mesh = mesh
+        self.material = int(material)
+        self._centre_tree = None  # k-d tree of the cell centres, built on the first sample
         self.kind = int(kind)
         self.params = np.ascontiguousarray(params, dtype=np.float64)
         self.cfl = float(cfl)
@@ -440,32 +556,62 @@ class UnstructuredFVSolver:
         n = rho.size
         return {"position": self.mesh.cell_centres.copy(), "density": rho, "pressure": p,
                 "velocity": vel, "internal_energy": e,
-                "material": np.zeros(n, dtype=np.int32), "kind": np.zeros(n, dtype=np.int32)}
+                "material": np.full(n, self.material, dtype=np.int32),
+                "kind": np.zeros(n, dtype=np.int32)}
+
+    def _locate(self, points):
+        """(points (m, 3), mesh coordinates (m, 3), holding cell (m,), inside (m,))."""
+        m = self.mesh
+        pts = sampling.as_points(points)
+        coords = sampling.solver_coordinates(pts, m.geometry, m.dim)
+        if self._centre_tree is None:
+            self._centre_tree = cKDTree(m.cell_centres[:, :m.dim])
+        k = min(4, m.n_cells)
+        _, candidates = self._centre_tree.query(coords[:, :m.dim], k=k)
+        candidates = np.ascontiguousarray(np.reshape(candidates, (len(pts), k)), dtype=np.int64)
+        cell = np.empty(len(pts), dtype=np.int64)
+        inside = np.empty(len(pts), dtype=np.bool_)
+        locate(candidates, coords, m.cell_centres, m.face_centres, m.face_normals, m.face_cells,
+               m.cell_face_ptr, m.cell_faces, m.cell_face_sign, cell, inside)
+        return pts, coords, cell, inside
+
+    def sample(self, points, names=("pressure",)):
+        """Fields at points (m, 3): {name: array} for names among "pressure", "density",
+        "velocity", "internal_energy", "sound_speed", "material".
+
+        Points map to mesh coordinates as in ``sampling.py`` (planar (x, y, z)[:dim]; 1D
+        radial r = |x|; axisymmetric (r, z) = (hypot(x, z), y), the y axis the symmetry
+        axis).  The holding cell is found by a walk from the nearest cell centres (scipy's
+        cKDTree, built once) across faces; there (rho, u, rho e) are reconstructed
+        linearly, W_i + G_i . (x - x_i), with the cell's least-squares gradient limited by
+        Barth-Jespersen whatever the solver's limiter (so no sample leaves the range of the
+        cell and its face neighbours at a face); then e = rho e / rho and p, c of the EOS at
+        that state.  First-order consistent; exact for linear fields in cells whose face
+        centres lie between the centres of the cells they join (Cartesian and stretched
+        grids, FiPy's cylindrical and spherical grids), except next to exterior faces, where
+        the limiter flattens the gradient.  Points outside the mesh take the average of the
+        nearest cell.  Scalars (m,) float64; "velocity" (m, 3) Cartesian at the point
+        (radial components rotated, 0 on the axis); "material" (m,) int64."""
+        names = sampling.check_names(names)
+        pts, coords, cell, inside = self._locate(points)
+        m = self.mesh
+        samples = np.empty((len(pts), sampling.N_COLUMNS))
+        # the stage arrays W, P, C, G serve as scratch: every stage recomputes them
+        reconstruct_at_points(self.U, self._W, self._P, self._C, self._G, self._lsq,
+                              self._eps2, m.cell_centres, m.face_centres, m.face_cells,
+                              m.cell_face_ptr, m.cell_faces, cell, inside, coords, self.kind,
+                              self.params, samples)
+        return sampling.assemble(pts, m.geometry, names, samples,
+                                 np.full(len(pts), self.material, dtype=np.int64))
+
+    def owns(self, points):
+        """(m,) bool: the point (mapped as in ``sample``) lies in a cell of the mesh (on its
+        inner side of every face, to 1e-10 of the cell size)."""
+        return self._locate(points)[3]
 
     def probe(self, points):
-        """Pressure at points (m, 3): linear between cell centres in 1D, piecewise linear on
-        their Delaunay triangulation in 2D/3D (nearest cell outside it).  Points map to mesh
-        coordinates as in ``FVSolver.probe`` (r = |x| for 1D radial meshes, (hypot(x, z), y)
-        for axisymmetric ones)."""
-        from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator
-        pts = np.atleast_2d(np.asarray(points, dtype=float))
-        m = self.mesh
-        if m.geometry in ("cylindrical", "spherical"):
-            coords = np.linalg.norm(pts, axis=1)[:, None]
-        elif m.geometry == "axisymmetric":
-            coords = np.stack([np.hypot(pts[:, 0], pts[:, 2]), pts[:, 1]], axis=1)
-        else:
-            coords = pts[:, :m.dim]
-        _, _, p, _ = self.primitive_fields()
-        centres = m.cell_centres[:, :m.dim]
-        if m.dim == 1:
-            order = np.argsort(centres[:, 0])
-            return np.interp(coords[:, 0], centres[order, 0], p[order])
-        value = LinearNDInterpolator(centres, p)(coords)
-        outside = ~np.isfinite(value)
-        if outside.any():
-            value[outside] = NearestNDInterpolator(centres, p)(coords[outside])
-        return value
+        """Pressure at points (m, 3): ``sample(points)["pressure"]``."""
+        return self.sample(points, ("pressure",))["pressure"]
 
     def health(self):
         return primitive_health(*self.primitive_fields(), self.params[-1],

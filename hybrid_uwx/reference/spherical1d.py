@@ -38,6 +38,7 @@ from numba import njit
 from hybrid_uwx.eos.core import NPARAM, pressure, pressure_and_sound_speed, sound_speed
 from hybrid_uwx.eos.materials import (AMBIENT_PRESSURE, ambient_state, tnt_jwl,
                                       tnt_detonation_state, water_mie_gruneisen)
+from hybrid_uwx.fv import sampling
 from hybrid_uwx.reference.empirical import charge_radius
 
 PRODUCTS = 0
@@ -394,6 +395,44 @@ class SphericalCharge1D:
         gauge_pressures(self.radius, self.energy, self.cell_mass, self.material, self.kinds,
                         self.params, radii, out)
         return out
+
+    def sample(self, points, names=("pressure",)):
+        """Fields at points (m, 3) [m]: {name: array} for names among "pressure",
+        "density", "velocity", "internal_energy", "sound_speed", "material".
+
+        A point maps to its radius r = |x|.  Cell quantities (EOS pressure without the
+        artificial viscosity, density, specific internal energy, sound speed) are linear in
+        r between cell mid-points and constant beyond the first and last mid-points, as in
+        ``probe_radii``; the velocity is linear in r between the nodes that carry it (0 at
+        the centre node) and comes back as the Cartesian vector u_r x / |x| (0 at the
+        origin); "material" is the material of the cell holding the point (the outermost
+        cell beyond the outer node).  Scalars (m,) float64, velocity (m, 3), material
+        (m,) int64."""
+        names = sampling.check_names(names)
+        points = sampling.as_points(points)
+        radii = np.linalg.norm(points, axis=1)
+        centres = self.cell_centres()
+        out = {}
+        if any(n in names for n in sampling.SCALARS):
+            density, eos_pressure, sound, _ = self._thermodynamics()
+            cell_values = {"pressure": eos_pressure, "density": density,
+                           "internal_energy": self.energy, "sound_speed": sound}
+        for name in names:
+            if name == "velocity":
+                u_r = np.zeros((radii.size, 3))
+                u_r[:, 0] = np.interp(radii, self.radius, self.velocity)
+                out[name] = sampling.cartesian_velocity(points, "spherical", u_r)
+            elif name == "material":
+                cell, _ = sampling.holding_cells(self.radius, radii)
+                out[name] = self.material[cell].astype(np.int64)
+            else:
+                out[name] = np.interp(radii, centres, cell_values[name])
+        return out
+
+    def owns(self, points):
+        """(m,) bool: |x| of each point (m, 3) lies within the outer node radius."""
+        points = np.atleast_2d(np.asarray(points, dtype=np.float64))
+        return np.linalg.norm(points, axis=1) <= self.radius[-1]
 
     def health(self):
         """None when sound, else a message naming the cell and the bad quantity."""

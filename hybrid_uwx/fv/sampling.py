@@ -1,0 +1,165 @@
+"""Sampling a solver's fields at arbitrary 3D points: the coordinate convention shared by the FV
+solvers and the 1D reference, and the multilinear interpolation of the structured FV solver.
+
+Points are (m, 3) physical coordinates.  A solver maps them to its own coordinates:
+
+* planar meshes: (x, y, z)[:ndim];
+* 1D radial meshes (cylindrical, spherical): r = |x|;
+* axisymmetric meshes: (r, z) = (hypot(x, z), y): the y axis is the symmetry axis, and a
+  point (r, z, 0) maps to itself (the position convention of ``mesh.py``).
+
+Velocities come back as Cartesian vectors at the 3D point: a radial component u_r points
+along x/|x| (1D radial) or along (x, 0, z)/hypot(x, z) (axisymmetric, u_z along y); on the
+axis or at the origin the radial part is 0.
+"""
+import numpy as np
+from numba import njit
+
+from hybrid_uwx.eos.core import pressure_and_sound_speed
+
+SCALARS = ("pressure", "density", "internal_energy", "sound_speed")
+NAMES = SCALARS + ("velocity", "material")
+# columns of the per-point sample arrays of the compiled kernels
+DENSITY, U0, U1, U2, ENERGY, PRESSURE, SOUND_SPEED = range(7)
+N_COLUMNS = 7
+_COLUMN = {"density": DENSITY, "internal_energy": ENERGY, "pressure": PRESSURE,
+           "sound_speed": SOUND_SPEED}
+
+
+def check_names(names):
+    """The requested field names as a tuple; ValueError on an unknown one."""
+    names = (names,) if isinstance(names, str) else tuple(names)
+    unknown = [n for n in names if n not in NAMES]
+    if unknown:
+        raise ValueError(f"cannot sample {unknown}; known fields are {list(NAMES)}")
+    return names
+
+
+def as_points(points):
+    """Points as a C-contiguous (m, 3) float64 array."""
+    pts = np.atleast_2d(np.asarray(points, dtype=np.float64))
+    if pts.ndim != 2 or pts.shape[1] != 3:
+        raise ValueError(f"points must be (m, 3), got shape {pts.shape}")
+    return np.ascontiguousarray(pts)
+
+
+def solver_coordinates(points, geometry, ndim):
+    """(m, 3) solver coordinates of (m, 3) points (module docstring), zero beyond ``ndim``."""
+    out = np.zeros((points.shape[0], 3))
+    if geometry in ("cylindrical", "spherical"):
+        out[:, 0] = np.linalg.norm(points, axis=1)
+    elif geometry == "axisymmetric":
+        out[:, 0] = np.hypot(points[:, 0], points[:, 2])
+        out[:, 1] = points[:, 1]
+    else:
+        out[:, :ndim] = points[:, :ndim]
+    return out
+
+
+def cartesian_velocity(points, geometry, mesh_velocity):
+    """(m, 3) Cartesian velocity at the points from the velocity in the solver's axes
+    (mesh_velocity (m, 3): u_r for radial meshes, (u_r, u_z) for axisymmetric ones, the
+    Cartesian components for planar ones); the radial unit vector is taken at each point."""
+    if geometry == "planar":
+        return mesh_velocity.copy()
+    out = np.zeros_like(mesh_velocity)
+    u_r = mesh_velocity[:, 0]
+    if geometry == "axisymmetric":
+        r = np.hypot(points[:, 0], points[:, 2])
+        scale = np.divide(u_r, r, out=np.zeros_like(r), where=r > 0.0)
+        out[:, 0] = scale * points[:, 0]
+        out[:, 1] = mesh_velocity[:, 1]
+        out[:, 2] = scale * points[:, 2]
+        return out
+    r = np.linalg.norm(points, axis=1)
+    scale = np.divide(u_r, r, out=np.zeros_like(r), where=r > 0.0)
+    return scale[:, None] * points
+
+
+def assemble(points, geometry, names, samples, material):
+    """{name: array} from the (m, N_COLUMNS) kernel samples (columns U0..U2 in the solver's
+    axes); material is the int64 material index per point."""
+    out = {}
+    for name in names:
+        if name == "velocity":
+            out[name] = cartesian_velocity(points, geometry, samples[:, U0:U2 + 1])
+        elif name == "material":
+            out[name] = material
+        else:
+            out[name] = samples[:, _COLUMN[name]].copy()
+    return out
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _bracket(grid, x):
+    """(i, i + 1, t): x, clamped to [grid[0], grid[-1]], lies between grid[i] and grid[i + 1]
+    at the fraction t; (0, 0, 0.0) on a single-cell axis."""
+    n = grid.shape[0]
+    if n < 2:
+        return 0, 0, 0.0
+    x = min(max(x, grid[0]), grid[n - 1])
+    i = min(max(np.searchsorted(grid, x) - 1, 0), n - 2)
+    return i, i + 1, (x - grid[i]) / (grid[i + 1] - grid[i])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lerp(a, b, t):
+    """a + t (b - a), written from the nearer end so that t = 0 gives a, t = 1 gives b and
+    a = b gives a, each exactly."""
+    if t <= 0.5:
+        return a + t * (b - a)
+    return b - (1.0 - t) * (b - a)
+
+
+@njit(cache=True, error_model="numpy")
+def structured_samples(U, ndim, lo, grid0, grid1, grid2, coords, kind, params, out):
+    """out[g] = (rho, u_0, u_1, u_2, e, p, c) at mesh coordinates coords[g], each
+    multilinear in the values of the 2^ndim cells whose centres bracket the point; the
+    point is clamped to the first and last interior centres of every axis.
+
+    U is the conservative state with ghosts (nvar, N0, N1, N2), lo the first interior
+    index per axis, grid_d the interior cell centres of axis d.  Cell values are those of
+    ``FVSolver.primitive_fields``: u = m / rho, e = E / rho - |u|^2 / 2, p and c of the EOS
+    (kind, params) at (rho, e); u_d is 0 beyond ndim.  The interpolation is nested linear
+    (``_lerp``) along axis 0, then 1, then 2, so a uniform field and the value at a cell
+    centre come back exactly."""
+    ie = ndim + 1
+    n_corners = 1 << ndim
+    corner = np.zeros((8, N_COLUMNS))
+    for g in range(coords.shape[0]):
+        a0, b0, t0 = _bracket(grid0, coords[g, 0])
+        a1, b1, t1 = _bracket(grid1, coords[g, 1])
+        a2, b2, t2 = _bracket(grid2, coords[g, 2])
+        for c in range(n_corners):
+            i = lo[0] + (b0 if c & 1 else a0)
+            j = lo[1] + (b1 if c & 2 else a1)
+            k = lo[2] + (b2 if c & 4 else a2)
+            rho = U[0, i, j, k]
+            kin = 0.0
+            for d in range(ndim):
+                u = U[1 + d, i, j, k] / rho
+                corner[c, U0 + d] = u
+                kin += u * u
+            e = U[ie, i, j, k] / rho - 0.5 * kin
+            p, sound = pressure_and_sound_speed(kind, params, rho, e)
+            corner[c, DENSITY] = rho
+            corner[c, ENERGY] = e
+            corner[c, PRESSURE] = p
+            corner[c, SOUND_SPEED] = sound
+        # fold the corners pairwise along each axis: corner c takes c + 2^d
+        step = 1
+        for d in range(ndim):
+            t = t0 if d == 0 else (t1 if d == 1 else t2)
+            for c in range(0, n_corners, 2 * step):
+                for v in range(N_COLUMNS):
+                    corner[c, v] = _lerp(corner[c, v], corner[c + step, v], t)
+            step *= 2
+        for v in range(N_COLUMNS):
+            out[g, v] = corner[0, v]
+
+
+def holding_cells(edges, coords):
+    """Index of the cell of an edge array that holds each coordinate (the last cell for a
+    coordinate on the last edge), and whether the coordinate lies within [edges[0], edges[-1]]."""
+    index = np.clip(np.searchsorted(edges, coords, side="right") - 1, 0, len(edges) - 2)
+    return index, (coords >= edges[0]) & (coords <= edges[-1])
