@@ -12,13 +12,10 @@ through the fused line sweeps of ``fast_sweep.py``:
   with the sweep order reversed every step (x y z, z y x, ...: Strang splitting over a pair of
   steps), CFL on the largest single-direction (|u_d| + c)/dx_d.  In 1D it is plain
   MUSCL-Hancock.  About half the work per step of "rk2" and a step up to twice as long in 2D.
-
-``kernels.py`` holds the unfused reference loops (``_residual``), kept for checks.
 """
 import numpy as np
-from scipy.interpolate import RegularGridInterpolator
 
-from . import fast_sweep, kernels
+from . import fast_sweep, kernels, sampling
 from .boundary import Boundary, CALLBACK, KINDS, fill_callback, fill_side, state_vector
 from .eos_bridge import pressure_array, specific_energy_array
 from .flux import FLUXES
@@ -68,12 +65,21 @@ class FVSolver:
     characteristic : limit characteristic amplitudes (default) rather than primitives
     flux : "hllc" (default) or "rusanov"
     time_scheme : "rk2" (default) or "hancock" (module docstring)
+    material : index of the solver's material in a multi-material set-up (0 by default), as
+        reported by ``fields`` and ``sample``
+
+    Attribute ``active``: boolean (n0, n1, n2) mask of the interior cells (``mesh.shape``,
+    C order as ``fields``), all True initially.  Its owner (the coupling) clears the cells
+    another solver covers; ``owns`` then disowns the points in them.  The time step does not
+    read it.
     """
 
     def __init__(self, mesh: StructuredMesh, kind, params, density, velocity, pressure,
                  boundaries=None, cfl=0.5, limiter="mc", flux="hllc", time=0.0,
-                 characteristic=True, time_scheme="rk2"):
+                 characteristic=True, time_scheme="rk2", material=0):
         self.mesh = mesh
+        self.material = int(material)
+        self.active = np.ones(mesh.shape, dtype=bool)
         self.kind = int(kind)
         self.params = np.ascontiguousarray(params, dtype=np.float64)
         self.cfl = float(cfl)
@@ -111,7 +117,6 @@ class FVSolver:
         self._U1 = np.zeros(shape if not self._split else (self.nvar, 1, 1, 1))
         self._R = np.zeros(shape if not self._split and self.ndim > 1
                            else (self.nvar, 1, 1, 1))
-        self._reference = None  # arrays of the unfused loops, made on first use
         self._ghost_cache = {}
         self._W_time = None
         self.set_primitive(density, velocity, pressure)
@@ -135,46 +140,6 @@ class FVSolver:
         inner[nd + 1] = (rho * e + 0.5 * rho * kin).reshape(shape)
         self._W_time = None
         self._w_fresh = False
-
-    def _reference_arrays(self):
-        """U0, F, P, A of the unfused loops; A = (c, kappa, chi) per cell for characteristic
-        limiting, an empty array turns it off."""
-        if self._reference is None:
-            shape = self.U.shape
-            full = self.mesh.full_shape
-            self._reference = (np.zeros(shape), np.zeros(shape), np.zeros(shape),
-                               np.zeros(full),
-                               np.zeros((3,) + full if self.characteristic else (0, 1, 1, 1)))
-            if self._U1.shape != shape:
-                self._U1 = np.zeros(shape)
-        self._U0, self._F, self._R, self._P, self._A = self._reference
-
-    def _prepare(self, U, t):
-        """Primitive W, P on interior cells, then every ghost layer, for stage time t."""
-        m = self.mesh
-        self._reference_arrays()
-        kernels.primitives(U, self._W, self._P, self.ndim, m.lo, m.hi, self.kind, self.params)
-        for (axis, side), bc in self.boundaries.items():
-            code = KINDS[bc.kind]
-            if code == CALLBACK:
-                fill_callback(self._W, m, axis, side, bc.callback, t, self.kind, self.params,
-                              self._ghost_cache)
-            else:
-                fill_side(self._W, axis, side, code, self._bc_vectors[(axis, side)],
-                          bc.oblique, self.ndim, m.lo, m.hi, self.kind, self.params)
-        if self._A.shape[0] == 3:
-            kernels.wave_coefficients(self._W, self._A, self.ndim, self.kind, self.params)
-
-    def _residual(self, U, t):
-        """R = L(U): the semi-discrete right-hand side on interior cells."""
-        m = self.mesh
-        self._prepare(U, t)
-        for d in range(self.ndim):
-            kernels.face_fluxes(self._W, self._F, d, self.ndim, m.lo, m.hi, self.limiter,
-                                self.flux_kind, self.kind, self.params, self._A)
-            kernels.add_divergence(self._F, self._R, self._P, d, self.ndim, m.lo, m.hi,
-                                   m.vol, m.area, d == 0)
-        return self._R
 
     # ---- fused sweeps ---------------------------------------------------------------------
     def _rate_factors(self):
@@ -262,20 +227,6 @@ class FVSolver:
         self._steps += 1
         self.time += dt
 
-    def advance_reference(self, dt):
-        """One SSP-RK2 step through the unfused loops of ``kernels.py`` (checks only)."""
-        m = self.mesh
-        lo, hi = m.lo, m.hi
-        self._w_fresh = False
-        self._reference_arrays()
-        self._U0[...] = self.U
-        R = self._residual(self.U, self.time)
-        kernels.stage_update(self._U1, self._U0, self.U, R, 0.0, 1.0, dt, self.nvar, lo, hi)
-        R = self._residual(self._U1, self.time + dt)
-        kernels.stage_update(self.U, self._U0, self._U1, R, 0.5, 0.5, dt, self.nvar, lo, hi)
-        self._steps += 1
-        self.time += dt
-
     def primitive_fields(self):
         """Interior (rho, velocity (n, 3), p, e) as flat arrays."""
         m = self.mesh
@@ -295,60 +246,49 @@ class FVSolver:
         n = rho.size
         return {"position": self.mesh.cell_positions(), "density": rho, "pressure": p,
                 "velocity": vel, "internal_energy": e,
-                "material": np.zeros(n, dtype=np.int32), "kind": np.zeros(n, dtype=np.int32)}
+                "material": np.full(n, self.material, dtype=np.int32),
+                "kind": np.zeros(n, dtype=np.int32)}
+
+    def sample(self, points, names=("pressure",)):
+        """Fields at points (m, 3): {name: array} for names among "pressure", "density",
+        "velocity", "internal_energy", "sound_speed", "material".
+
+        Points map to mesh coordinates as in ``sampling.py``: planar (x, y, z)[:ndim]; 1D
+        radial r = |x|; axisymmetric (r, z) = (hypot(x, z), y), the y axis being the
+        symmetry axis, so that positions (r, z, 0) map to themselves.  Each scalar is
+        multilinear in the cell-centre values of the 2^ndim cells around the point (the
+        cell values of ``primitive_fields``; p and c are interpolated, not evaluated at the
+        interpolated state), with the point clamped to the first and last interior centres
+        of every axis.  Only those cells are read.  Scalars come back (m,) float64;
+        "velocity" (m, 3) Cartesian at the point (radial components rotated, 0 on the axis);
+        "material" (m,) int64, the solver's ``material``."""
+        names = sampling.check_names(names)
+        pts = sampling.as_points(points)
+        m = self.mesh
+        coords = sampling.solver_coordinates(pts, m.geometry, m.ndim)
+        grids = [np.ascontiguousarray(m.centres[d][m.lo[d]:m.hi[d]]) for d in range(3)]
+        samples = np.empty((len(pts), sampling.N_COLUMNS))
+        sampling.structured_samples(self.U, self.ndim, m.lo, grids[0], grids[1], grids[2],
+                                    coords, self.kind, self.params, samples)
+        return sampling.assemble(pts, m.geometry, names, samples,
+                                 np.full(len(pts), self.material, dtype=np.int64))
+
+    def owns(self, points):
+        """(m,) bool: the point (mapped as in ``sample``) lies in the interior of the mesh,
+        boundary faces included, and the cell holding it is ``active``."""
+        pts = sampling.as_points(points)
+        m = self.mesh
+        coords = sampling.solver_coordinates(pts, m.geometry, m.ndim)
+        index = [np.zeros(len(pts), dtype=np.int64)] * 3
+        inside = np.ones(len(pts), dtype=bool)
+        for d in range(m.ndim):
+            index[d], within = sampling.holding_cells(m.edges[d], coords[:, d])
+            inside &= within
+        return inside & self.active[index[0], index[1], index[2]]
 
     def probe(self, points):
-        """Pressure at points (m, 3), multilinear in cell centres, clamped to the mesh.
-
-        Points map to mesh coordinates: planar (x, y, z) as given; 1D radial r = |x|;
-        axisymmetric (r, z) = (hypot(x, z), y), i.e. the y axis is the symmetry axis and
-        positions (r, z, 0) map to themselves."""
-        pts = np.atleast_2d(np.asarray(points, dtype=float))
-        m = self.mesh
-        geo = m.geometry
-        if geo in ("cylindrical", "spherical"):
-            coords = np.linalg.norm(pts, axis=1)[:, None]
-        elif geo == "axisymmetric":
-            coords = np.stack([np.hypot(pts[:, 0], pts[:, 2]), pts[:, 1]], axis=1)
-        else:
-            coords = pts[:, :m.ndim]
-        grids = [m.centres[d][m.lo[d]:m.hi[d]] for d in range(m.ndim)]
-        coords = np.stack([np.clip(coords[:, d], grids[d][0], grids[d][-1])
-                           for d in range(m.ndim)], axis=1)
-        out = np.empty(len(coords))
-        for g, point in enumerate(coords):
-            # the pressure of the 2^ndim cells around the point only (a probe every step
-            # must not cost a pass over the grid), then multilinear in the cell centres
-            box = []
-            for d in range(m.ndim):
-                i = int(np.clip(np.searchsorted(grids[d], point[d]) - 1, 0,
-                                max(len(grids[d]) - 2, 0)))
-                box.append(slice(i, min(i + 2, len(grids[d]))))
-            index = tuple(slice(b.start + m.lo[d], b.stop + m.lo[d])
-                          for d, b in enumerate(box))
-            index += tuple(slice(0, 1) for _ in range(3 - m.ndim))
-            cells = self.U[(slice(None),) + index].reshape(self.nvar, -1)
-            rho = cells[0]
-            kin = np.zeros_like(rho)
-            for d in range(self.ndim):
-                kin += (cells[1 + d] / rho) ** 2
-            e = cells[self.ndim + 1] / rho - 0.5 * kin
-            values = pressure_array(self.kind, self.params, rho, e).reshape(
-                [b.stop - b.start for b in box])
-            sub = [grids[d][box[d]] for d in range(m.ndim)]
-            if any(len(x) < 2 for x in sub):  # a single cell along an axis
-                keep = [d for d in range(m.ndim) if len(sub[d]) > 1]
-                values = values.reshape([len(sub[d]) for d in keep])
-                if not keep:
-                    out[g] = float(values)
-                    continue
-                sub = [sub[d] for d in keep]
-                point = point[keep]
-            if len(sub) == 1:
-                out[g] = np.interp(point[0], sub[0], values)
-            else:
-                out[g] = RegularGridInterpolator(sub, values)(point[None, :])[0]
-        return out
+        """Pressure at points (m, 3): ``sample(points)["pressure"]``."""
+        return self.sample(points, ("pressure",))["pressure"]
 
     def health(self):
         return primitive_health(*self.primitive_fields(), self.params[-1],
