@@ -83,9 +83,11 @@ class TimeLoop:
         for cb in self.callbacks:
             cb.start(self)
 
+    def at_end(self):
+        return self.solver.time >= self.t_end * (1.0 - END_TOLERANCE)
+
     def done(self):
-        return self.solver.time >= self.t_end * (1.0 - END_TOLERANCE) or (
-            self.max_steps is not None and self.step >= self.max_steps)
+        return self.at_end() or (self.max_steps is not None and self.step >= self.max_steps)
 
     def check_dt(self, dt):
         """Stop on a non-finite step or one that has collapsed."""
@@ -99,7 +101,8 @@ class TimeLoop:
                       f"min_dt {self.min_dt:.3g} s)")
 
     def run(self):
-        """Step to ``t_end`` (unless the loop had finished), then every ``finish``."""
+        """Step to ``t_end`` (unless the loop had finished), then every ``finish``; with
+        ``max_steps``, stop after that many steps in all, unfinished."""
         if self.finished:
             return
         self._clock = time.monotonic()
@@ -115,9 +118,10 @@ class TimeLoop:
                 for cb in self.callbacks:
                     if cb.due(self):
                         cb(self)
-            self.finished = True
-            for cb in self.callbacks:
-                cb.finish(self)
+            if self.at_end():  # (not when stopped by max_steps: it can go on)
+                self.finished = True
+                for cb in self.callbacks:
+                    cb.finish(self)
         finally:
             self._wall_before = self.wall_s()
             self._clock = None
