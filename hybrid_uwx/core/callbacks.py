@@ -173,8 +173,6 @@ class Gauges(Callback):
     def _values(self, solver):
         if not self.points.shape[0]:
             return np.zeros(0)
-        if not hasattr(solver, "sample"):  # TEMPORARY until every solver samples
-            return np.asarray(solver.probe(self.points), float)
         return np.asarray(solver.sample(self.points, (self.quantity,))[self.quantity], float)
 
     def start(self, loop):

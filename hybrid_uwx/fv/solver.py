@@ -17,21 +17,10 @@ import numpy as np
 
 from . import fast_sweep, kernels, sampling
 from .boundary import Boundary, CALLBACK, KINDS, fill_callback, fill_side, state_vector
+from ..core.loop import run_to
 from .eos_bridge import pressure_array, specific_energy_array
 from .flux import FLUXES
 from .mesh import StructuredMesh
-
-
-def run_to(solver, t_end, max_steps=10 ** 7, callback=None):
-    """Step any FV solver to ``t_end`` with its CFL step; ``callback(solver)`` after each
-    step.  Returns the number of steps."""
-    steps = 0
-    while solver.time < t_end * (1.0 - 1e-14) and steps < max_steps:
-        solver.advance(min(solver.stable_dt(), t_end - solver.time))
-        steps += 1
-        if callback is not None:
-            callback(solver)
-    return steps
 
 
 def primitive_health(rho, vel, p, e, p_min, cell_positions):
@@ -311,10 +300,10 @@ class FVSolver:
         self._steps = int(state.get("steps", 0))  # the split scheme's sweep order
         self._w_fresh = False
 
-    def run(self, t_end, max_steps=10 ** 7, callback=None):
-        """Advance to t_end with CFL steps (convenience for tests and cases; the driver does
-        the same through the protocol).  ``callback(solver)`` runs after each step."""
-        return run_to(self, t_end, max_steps, callback)
+    def run(self, t_end, callbacks=(), max_steps=None):
+        """Advance to t_end with CFL steps through the time loop (``core.loop.run_to``:
+        ``callbacks`` after each step, no run folder); returns the number of steps."""
+        return run_to(self, t_end, callbacks, max_steps=max_steps).step
 
 
 def periodic_axes(axes):

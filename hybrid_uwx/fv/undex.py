@@ -27,12 +27,15 @@ cell off, by a different amount along a grid axis and a grid diagonal (at 4 mm t
 then held 4 % more energy than the profile, the axisymmetric 1 %, and the axis gauge arrived
 0.8 % late against the 1D run at the same time step; validation/fv_far_field/DIAGNOSIS.md).
 """
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit, prange
 
+from hybrid_uwx.core.callbacks import Gauges
+from hybrid_uwx.core.loop import run_to
 from hybrid_uwx.eos.materials import AMBIENT_PRESSURE, ambient_state, water_mie_gruneisen
+from hybrid_uwx.io.shock_metrics import shock_metrics
 
 from .boundary import Boundary
 from .eos_bridge import specific_energy
@@ -295,7 +298,8 @@ def cell_average_state(mesh, profile, kind, params, subdivisions=16, tolerance=1
 
 @dataclass
 class UndexFarField:
-    """A ready FV solver with its gauges: names, points (m, 3), radii; ``record`` samples."""
+    """A ready FV solver with its gauges: names, points (m, 3), radii; ``run`` steps it
+    through the time loop with the gauges sampled after every step."""
 
     solver: FVSolver
     geometry: str
@@ -303,33 +307,24 @@ class UndexFarField:
     gauge_points: np.ndarray
     gauge_radii: np.ndarray
     p_ambient: float
-    times: list = field(default_factory=list)
-    samples: list = field(default_factory=list)
-
-    def record(self, _solver=None):
-        self.times.append(self.solver.time)
-        self.samples.append(self.solver.probe(self.gauge_points))
+    times: np.ndarray = None
+    samples: np.ndarray = None
 
     def run(self, t_end):
-        self.record()
-        self.solver.run(t_end, callback=self.record)
-        return np.asarray(self.times), np.asarray(self.samples)
+        """Step to ``t_end`` (``core.loop.run_to``); returns (times (n,), pressures
+        (n, gauges)), the start included."""
+        gauges = Gauges(self.gauge_points, self.gauge_names)
+        run_to(self.solver, t_end, [gauges])
+        self.times, self.samples = gauges.record.arrays()
+        return self.times, self.samples
 
     def gauge_metrics(self):
-        """{name: (peak overpressure [Pa], half-peak arrival time [s])} from the record."""
-        t = np.asarray(self.times)
-        p = np.asarray(self.samples) - self.p_ambient
+        """{name: (peak overpressure [Pa], half-peak arrival time [s])} of the record
+        (``io.shock_metrics``)."""
         out = {}
         for g, name in enumerate(self.gauge_names):
-            q = p[:, g]
-            i_peak = int(np.argmax(q))
-            half = 0.5 * q[i_peak]
-            i = int(np.nonzero(q[:i_peak + 1] >= half)[0][0])
-            if i == 0:
-                t_half = t[0]
-            else:  # linear interpolation between the samples around the crossing
-                t_half = t[i - 1] + (half - q[i - 1]) / (q[i] - q[i - 1]) * (t[i] - t[i - 1])
-            out[name] = (float(q[i_peak]), float(t_half))
+            metrics = shock_metrics(self.times, self.samples[:, g], p_ambient=self.p_ambient)
+            out[name] = (metrics["peak_pa"], metrics["arrival_s"])
         return out
 
 

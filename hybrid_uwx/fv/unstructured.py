@@ -40,7 +40,8 @@ from .eos_bridge import (pressure_array, pressure_sound_speed, sound_speed_array
 from .fipy_mesh import FaceMesh, from_fipy
 from .flux import FLUXES, euler_flux
 from .kernels import face_state, primitive_state
-from .solver import primitive_health, run_to
+from ..core.loop import run_to
+from .solver import primitive_health
 
 NVAR = 5
 FIRST_ORDER, BARTH_JESPERSEN, VENKATAKRISHNAN = range(3)
@@ -631,6 +632,7 @@ class UnstructuredFVSolver:
         self.time = float(state["time"])
         self.U[...] = state["U"]
 
-    def run(self, t_end, max_steps=10 ** 7, callback=None):
-        """Advance to t_end with CFL steps; ``callback(solver)`` after each step."""
-        return run_to(self, t_end, max_steps, callback)
+    def run(self, t_end, callbacks=(), max_steps=None):
+        """Advance to t_end with CFL steps through the time loop (``core.loop.run_to``);
+        returns the number of steps."""
+        return run_to(self, t_end, callbacks, max_steps=max_steps).step

@@ -10,23 +10,20 @@ particle.  A point is owned where the particles cover it: the kernel sum of thei
 there, sum_j W(x - x_j, h) V_j, is at least ``COVERAGE`` (1 inside the fluid, about 1/2 on
 a free surface).
 
-Coordinates: points are 3D Cartesian (m, 3).  A Cartesian run of dimension d reads their
-first d components; an axisymmetric (r, z) run reads r = hypot(x, z), z = y (the y axis is
-the symmetry axis; a point (r, z, 0) maps to itself) and returns the velocity rotated into
-x, y, z: (u_r x / r, u_z, u_r z / r), with no radial part on the axis.
+Coordinates (``core.coordinates``): points are 3D Cartesian (m, 3).  A Cartesian run of
+dimension d reads their first d components; an axisymmetric (r, z) run reads
+r = hypot(x, z), z = y (the y axis is the symmetry axis; a point (r, z, 0) maps to itself)
+and returns the velocity rotated into x, y, z: (u_r x / r, u_z, u_r z / r), with no radial
+part on the axis.
 """
 import math
 
-import numpy as np
 from numba import njit, prange
 
 from .kernels import kernel_value
-from .walls import mls_interpolate
 
 # kernel sum of the particle volumes at a point above which the particles own it
 COVERAGE = 0.5
-# the columns of the fitted fields
-_SCALARS = ("pressure", "density", "internal_energy", "sound_speed")
 
 
 @njit(cache=True, parallel=True)
@@ -52,27 +49,3 @@ def coverage_and_nearest(offsets, neighbours, points, point_h, x, volume, h, dim
                 best = j
         coverage[q] = total
         nearest[q] = best
-
-
-def solver_coordinates(points, dim, axisymmetric):
-    """The solver's own coordinates of 3D points (m, 3), padded to 3 columns."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 3)
-    out = np.zeros_like(pts)
-    if axisymmetric:
-        out[:, 0] = np.hypot(pts[:, 0], pts[:, 2])
-        out[:, 1] = pts[:, 1]
-    else:
-        out[:, :dim] = pts[:, :dim]
-    return np.ascontiguousarray(out)
-
-
-def cartesian_velocity(points, velocity, axisymmetric):
-    """Velocity (m, 3) at 3D points from the solver's components (m, 3): unchanged in a
-    Cartesian run; (u_r, u_z) rotated into x, y, z in an axisymmetric one."""
-    if not axisymmetric:
-        return velocity
-    pts = np.asarray(points, dtype=float).reshape(-1, 3)
-    r = np.hypot(pts[:, 0], pts[:, 2])
-    safe = np.where(r > 0.0, r, 1.0)
-    radial = np.where(r > 0.0, velocity[:, 0] / safe, 0.0)
-    return np.stack([radial * pts[:, 0], velocity[:, 1], radial * pts[:, 2]], axis=1)

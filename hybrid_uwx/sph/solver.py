@@ -79,9 +79,10 @@ from .equations import fluid_rates, fluid_rates_pairs, inverse_kernel_values
 from .kernels import SUPPORT
 from .neighbours import build_images, find_neighbours, pair_chunks, spatial_order
 from .particles import BUFFER, FLUID, WALL, ParticleSet
-from .sampling import COVERAGE, cartesian_velocity, coverage_and_nearest, solver_coordinates
+from .sampling import COVERAGE, coverage_and_nearest
 from .walls import mls_interpolate
-from ..core.protocol import SAMPLE_NAMES
+from ..core.coordinates import SCALARS, as_points, cartesian_velocity, check_names, \
+    solver_coordinates
 from numba import njit, prange
 
 # relative widening of the supports in the pair lists kept for a step's later stages: every
@@ -240,6 +241,7 @@ class SPHSolver:
             config.mirror_lo = tuple(mirror_lo)
         self.config = config
         self.dim = particles.dim
+        self._geometry = "axisymmetric" if config.axisymmetric else "planar"
         dim = self.dim
         # what the solver keeps per particle, beside the state, in the set's registry:
         # each wall ghost's mirror point and the sign given to each velocity component
@@ -810,7 +812,7 @@ class SPHSolver:
     def _sampling_lists(self, points):
         """(points in solver coordinates, their h, sources, neighbour lists)."""
         s = self.particles
-        q = solver_coordinates(points, self.dim, self.config.axisymmetric)
+        q = solver_coordinates(points, self._geometry, self.dim)
         qh = np.full(q.shape[0], np.median(s.smoothing_length[self._eos_rows]))
         x3, h, volume, rows, sign = self._sampling_sources(q, qh[0] if qh.size else 0.0)
         offsets, neighbours = self._search(q, qh, x3, h)
@@ -818,20 +820,16 @@ class SPHSolver:
 
     def sample(self, points, names=("pressure",)):
         """``{name: array}`` at 3D ``points`` (m, 3) for names in
-        ``core.protocol.SAMPLE_NAMES``: linear MLS over the fluid and buffer particles in
+        ``core.protocol.SAMPLE_NAMES`` (coordinates: ``core.coordinates``): linear MLS over the fluid and buffer particles in
         reach (``sph.sampling``; NaN where none is), the material of the nearest one (-1
         where none is).  Axisymmetric runs map points to r = hypot(x, z), z = y."""
-        names = tuple(names)
-        unknown = [n for n in names if n not in SAMPLE_NAMES]
-        if unknown:
-            raise ValueError(f"cannot sample {unknown}: known quantities are {SAMPLE_NAMES}")
+        names = check_names(names)
         s = self.particles
-        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        points = as_points(points)
         q, qh, x3, h, volume, rows, sign, offsets, neighbours = self._sampling_lists(points)
         include = np.ones(rows.size, dtype=np.bool_)
         out = {}
-        scalars = [n for n in names if n in ("pressure", "density", "internal_energy",
-                                             "sound_speed")]
+        scalars = [n for n in names if n in SCALARS]
         if scalars or "velocity" in names:
             unique, inverse = np.unique(rows, return_inverse=True)
             p = np.empty(unique.size)
@@ -850,8 +848,8 @@ class SPHSolver:
             for k, n in enumerate(scalars):
                 out[n] = values[:, k].copy()
             if "velocity" in names:
-                out["velocity"] = cartesian_velocity(points, values[:, len(scalars):],
-                                                     self.config.axisymmetric)
+                out["velocity"] = cartesian_velocity(points, self._geometry,
+                                                     values[:, len(scalars):])
         if "material" in names:
             _, nearest = self._coverage(q, qh, x3, h, volume, offsets, neighbours)
             out["material"] = np.where(nearest >= 0, s.material[rows[nearest]], -1)
@@ -867,8 +865,7 @@ class SPHSolver:
     def owns(self, points):
         """True where the fluid and buffer particles cover the point: the kernel sum of
         their volumes there is at least ``sampling.COVERAGE``."""
-        points = np.asarray(points, dtype=float).reshape(-1, 3)
-        q, qh, x3, h, volume, _, _, offsets, neighbours = self._sampling_lists(points)
+        q, qh, x3, h, volume, _, _, offsets, neighbours = self._sampling_lists(as_points(points))
         coverage, _ = self._coverage(q, qh, x3, h, volume, offsets, neighbours)
         return coverage >= COVERAGE
 
