@@ -9,8 +9,8 @@ from hybrid_uwx.core.protocol import SAMPLE_NAMES, Solver
 
 CASES = {
     "SPH 2D with walls": ("hydrostatic-2d", ["dx=0.05"]),
-    "SPH 3D octant": ("undex-3d", ["dx=0.01", "domain=ball", "size=0.2",
-                                    "sponge_width=0.02", "gauge_standoffs=3,"]),
+    "SPH 3D octant": ("undex-3d", ["dx=0.008", "domain=ball", "size=0.2",
+                                    "sponge_width=0.016", "gauge_standoffs=3,"]),
     "SPH (r, z)": ("undex-axisym", ["dx=0.005", "size=0.34", "sponge_width=0.02",
                                     "gauge_standoffs=7,"]),
     "SPH open channel": ("channel-2d", []),

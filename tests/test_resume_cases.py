@@ -48,7 +48,7 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(name, tmp_path):
     out = tmp_path / "killed"
     run = subprocess.Popen(EXE + ["run"] + argv + ["--out", str(out)],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 300
+    deadline = time.monotonic() + 900
     while _gauge_rows(out) < target and run.poll() is None and time.monotonic() < deadline:
         time.sleep(0.002)
     rows = _gauge_rows(out)

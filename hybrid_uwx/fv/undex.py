@@ -28,6 +28,7 @@ then held 4 % more energy than the profile, the axisymmetric 1 %, and the axis g
 0.8 % late against the 1D run at the same time step; validation/fv_far_field/DIAGNOSIS.md).
 """
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numba import njit, prange
@@ -310,12 +311,26 @@ class UndexFarField:
     times: np.ndarray = None
     samples: np.ndarray = None
 
-    def run(self, t_end):
-        """Step to ``t_end`` (``core.loop.run_to``); returns (times (n,), pressures
-        (n, gauges)), the start included."""
-        gauges = Gauges(self.gauge_points, self.gauge_names)
-        run_to(self.solver, t_end, [gauges])
-        self.times, self.samples = gauges.record.arrays()
+    def run(self, t_end, out=None, quiet=True):
+        """Step to ``t_end`` through the time loop; returns (times (n,), pressures
+        (n, gauges)), the start included.  Without ``out`` in memory
+        (``core.loop.run_to``); with ``out`` in that run folder (``driver.run_solver``:
+        checkpoints, progress, gauges.csv), resuming a run that was interrupted there."""
+        if out is None:
+            gauges = Gauges(self.gauge_points, self.gauge_names)
+            run_to(self.solver, t_end, [gauges])
+            self.times, self.samples = gauges.record.arrays()
+            return self.times, self.samples
+        from ..driver import run_solver
+        from ..io.checkpoint import latest_checkpoint
+        from ..io.gauges import read_gauges
+        out = Path(out)
+        resume = out.is_dir() and latest_checkpoint(out) is not None
+        run_solver(self.solver, out, t_end, dict(zip(self.gauge_names, self.gauge_points)),
+                   name=f"undex-far-fv {self.geometry}", resume=resume, quiet=quiet)
+        times, table = read_gauges(out / "gauges.csv")
+        self.times = times
+        self.samples = np.stack([table[f"{n}_pressure_pa"] for n in self.gauge_names], axis=1)
         return self.times, self.samples
 
     def gauge_metrics(self):

@@ -824,8 +824,16 @@ class SPHSolver:
         reach (``sph.sampling``; NaN where none is), the material of the nearest one (-1
         where none is).  Axisymmetric runs map points to r = hypot(x, z), z = y."""
         names = check_names(names)
-        s = self.particles
         points = as_points(points)
+        order = self._sampling_order(points)
+        if order is not None:
+            # many points: visit them in cell order (their sources are then near in
+            # memory), answer in the caller's order
+            back = np.empty_like(order)
+            back[order] = np.arange(order.size)
+            out = self.sample(points[order], names)
+            return {n: a[back] for n, a in out.items()}
+        s = self.particles
         q, qh, x3, h, volume, rows, sign, offsets, neighbours = self._sampling_lists(points)
         include = np.ones(rows.size, dtype=np.bool_)
         out = {}
@@ -855,6 +863,15 @@ class SPHSolver:
             out["material"] = np.where(nearest >= 0, s.material[rows[nearest]], -1)
         return {n: out[n] for n in names}
 
+    def _sampling_order(self, points):
+        """The cell order of ``points`` (m, 3) when there are many and they are not in
+        it already, else None."""
+        if points.shape[0] <= FEW_POINTS:
+            return None
+        h = float(np.median(self.particles.smoothing_length[self._eos_rows]))
+        order = spatial_order(points[:, :self.dim], SUPPORT * h)
+        return None if np.all(order[1:] > order[:-1]) else order
+
     def _coverage(self, q, qh, x3, h, volume, offsets, neighbours):
         coverage = np.empty(q.shape[0])
         nearest = np.empty(q.shape[0], dtype=np.int64)
@@ -865,7 +882,13 @@ class SPHSolver:
     def owns(self, points):
         """True where the fluid and buffer particles cover the point: the kernel sum of
         their volumes there is at least ``sampling.COVERAGE``."""
-        q, qh, x3, h, volume, _, _, offsets, neighbours = self._sampling_lists(as_points(points))
+        points = as_points(points)
+        order = self._sampling_order(points)
+        if order is not None:
+            back = np.empty_like(order)
+            back[order] = np.arange(order.size)
+            return self.owns(points[order])[back]
+        q, qh, x3, h, volume, _, _, offsets, neighbours = self._sampling_lists(points)
         coverage, _ = self._coverage(q, qh, x3, h, volume, offsets, neighbours)
         return coverage >= COVERAGE
 

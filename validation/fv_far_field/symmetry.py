@@ -48,6 +48,13 @@ CFL = 0.5
 NDIM = {"spherical1d": 1, "axisym": 2, "octant3d": 3}
 FULL = {"outer_r0": 11.25, "duration": 50e-6, "gauges": ("7r0", "9r0")}
 REDUCED = {"outer_r0": 8.5, "duration": 26e-6, "gauges": ("7r0",)}
+# where each run keeps its run folder (checkpoints, gauges.csv): a rerun after an
+# interruption resumes the unfinished run and rereads the finished ones (--runs)
+RUNS = Path("runs/fv_far_field")
+
+
+def _run_folder(geometry, dx, cfl, domain):
+    return RUNS / f"{geometry}_dx{dx * 1e3:g}mm_cfl{cfl:g}_{domain}"
 
 
 def run(geometry, dx, profile, t_start, domain, cfl=CFL):
@@ -55,7 +62,8 @@ def run(geometry, dx, profile, t_start, domain, cfl=CFL):
     wall = time.perf_counter()
     far = make_undex_far_field(geometry, None, dx, initial_profile=profile, t_start=t_start,
                                outer_radius=domain["outer_r0"] * CHARGE_RADIUS, cfl=cfl)
-    times, samples = far.run(t_start + domain["duration"])
+    times, samples = far.run(t_start + domain["duration"],
+                             out=_run_folder(geometry, dx, cfl, f"{domain['outer_r0']:g}r0"))
     wall = time.perf_counter() - wall
     assert far.solver.health() is None, far.solver.health()
     history = {name: samples[:, g] for g, name in enumerate(far.gauge_names)}
@@ -120,7 +128,8 @@ def compare_focused(dx, gauge, direction, log, profiles):
     far = make_undex_far_field("octant3d", None, dx, initial_profile=profile,
                                t_start=t_start, outer_radius=extent, cfl=CFL,
                                fine_band=band, growth=GROWTH)
-    times, samples = far.run(spec["t_end"])
+    label = f"focused_{gauge}_{direction}"
+    times, samples = far.run(spec["t_end"], out=_run_folder("octant3d", dx, CFL, label))
     wall = time.perf_counter() - wall
     assert far.solver.health() is None, far.solver.health()
     p, t = far.gauge_metrics()[f"{gauge}_{direction}"]
@@ -130,7 +139,7 @@ def compare_focused(dx, gauge, direction, log, profiles):
         w1 = time.perf_counter()
         f1 = make_undex_far_field("spherical1d", None, dx, initial_profile=profile,
                                   t_start=t_start, outer_radius=outer_1d, cfl=cfl)
-        f1.run(spec["t_end"])
+        f1.run(spec["t_end"], out=_run_folder("spherical1d", dx, cfl, label))
         ref[cfl] = f1.gauge_metrics()[f"{gauge}_radius"]
         wall_1d += time.perf_counter() - w1
     (p1, t1), (p0, t0) = ref[CFL / 3], ref[CFL]
@@ -189,8 +198,12 @@ def main():
     ap.add_argument("--focused-gauges", nargs="*", default=[f"{g}:{d}" for g, d in FOCUSED],
                     help="which focused octant gauges to run, as gauge:direction")
     ap.add_argument("--out", default=str(HERE))
+    ap.add_argument("--runs", default=str(RUNS),
+                    help="folder of the run folders (resumed or reread on a rerun)")
     args = ap.parse_args()
     out = Path(args.out)
+    global RUNS
+    RUNS = Path(args.runs)
     out.mkdir(parents=True, exist_ok=True)  # before the runs, not after an hour of them
     threads = os.environ.get("NUMBA_NUM_THREADS", "all")
     load_before = os.getloadavg()
