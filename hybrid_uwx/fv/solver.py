@@ -12,6 +12,9 @@ through the fused line sweeps of ``fast_sweep.py``:
   with the sweep order reversed every step (x y z, z y x, ...: Strang splitting over a pair of
   steps), CFL on the largest single-direction (|u_d| + c)/dx_d.  In 1D it is plain
   MUSCL-Hancock.  About half the work per step of "rk2" and a step up to twice as long in 2D.
+
+``sample`` / ``owns`` read the fields at arbitrary points (``sampling.py``); ``probe`` is the
+pressure of ``sample``.
 """
 import numpy as np
 

@@ -24,6 +24,10 @@ far field with the ambient state, Thompson 1987 with the Higdon 1986 angle corre
 every stage, the SPH-FV seam).  A reconstructed face state with a non-positive density or a
 non-finite sound speed falls back to the cell average (positivity).
 
+Sampling (``sample``, ``owns``): a point's holding cell is found by a walk across faces from
+the nearest cell centres, and (rho, u, rho e) are reconstructed there with the cell's limited
+least-squares gradient (``UnstructuredFVSolver.sample``).
+
 Every loop runs over its own output index (faces for fluxes, cells for gradients and
 residuals through the cell -> faces CSR), so the prange loops have no shared writes.
 """
