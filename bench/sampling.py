@@ -27,15 +27,18 @@ NAMES = ("pressure", "density", "velocity", "internal_energy", "sound_speed", "m
 
 
 def time_sampling(solver, points, names=NAMES, repeats=3):
-    """Best wall time [s] of ``solver.sample(points, names)`` over ``repeats`` calls, after
-    one untimed call (compilation, first touch)."""
-    solver.sample(points[:10], names)
-    best = np.inf
+    """Best wall time and best process CPU time [s] of ``solver.sample(points, names)``
+    over ``repeats`` calls, after one untimed call (compilation, first touch).  On one
+    thread the CPU time is what the call costs on an idle machine, whatever else shares
+    the cores; the wall time is what it took here."""
+    solver.sample(points, names)
+    best, best_cpu = np.inf, np.inf
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         solver.sample(points, names)
         best = min(best, time.perf_counter() - t0)
-    return best
+        best_cpu = min(best_cpu, time.process_time() - c0)
+    return best, best_cpu
 
 
 def smooth_solver(n, ndim):
@@ -63,9 +66,9 @@ def particle_solver(n):
 
 
 def row(label, solver, points, repeats):
-    seconds = time_sampling(solver, points, NAMES, repeats)
-    print(f"{label:<24} {solver.n_items:>9d} {len(points):>9d} {seconds:>10.4f} "
-          f"{len(points) / seconds:>12.3e}", flush=True)
+    seconds, cpu = time_sampling(solver, points, NAMES, repeats)
+    print(f"{label:<24} {solver.n_items:>9d} {len(points):>9d} {seconds:>10.4f} {cpu:>10.4f} "
+          f"{len(points) / cpu:>12.3e}", flush=True)
     return seconds
 
 
@@ -80,7 +83,7 @@ def main():
     n3, n2 = (40, 200) if args.small else (100, 1000)
     print(f"numba threads {numba.config.NUMBA_NUM_THREADS}, load average "
           f"{os.getloadavg()[0]:.2f}; all fields: {', '.join(NAMES)}")
-    print(f"{'solver':<24} {'items':>9} {'points':>9} {'seconds':>10} {'points/s':>12}")
+    print(f"{'solver':<24} {'items':>9} {'points':>9} {'wall s':>10} {'cpu s':>10} {'points/cpu s':>12}")
     row(f"FVSolver {n3}^3", smooth_solver(n3, 3), points, args.repeats)
     row(f"FVSolver {n2}^2", smooth_solver(n2, 2), points, args.repeats)
     row(f"SPHSolver {n3}^3", particle_solver(n3), points, args.repeats)

@@ -79,7 +79,7 @@ from .equations import fluid_rates, fluid_rates_pairs, inverse_kernel_values
 from .kernels import SUPPORT
 from .neighbours import build_images, find_neighbours, pair_chunks, spatial_order
 from .particles import BUFFER, FLUID, WALL, ParticleSet
-from .sampling import COVERAGE, coverage_and_nearest
+from .sampling import COVERAGE, fit_at_points
 from .walls import mls_interpolate
 from ..core.coordinates import SCALARS, as_points, cartesian_velocity, check_names, \
     solver_coordinates
@@ -809,20 +809,25 @@ class SPHSolver:
             rows = np.concatenate([rows, rows[src]])
         return _pad3(x), h, volume, rows, sign
 
-    def _sampling_lists(self, points):
-        """(points in solver coordinates, their h, sources, neighbour lists)."""
+    def _fit(self, points, columns):
+        """(MLS values of ``columns`` ((array over the particle rows, velocity axis or
+        None) each), coverage, particle row of the nearest source (-1: none)) at
+        ``points`` (m, 3)."""
         s = self.particles
         q = solver_coordinates(points, self._geometry, self.dim)
         qh = np.full(q.shape[0], np.median(s.smoothing_length[self._eos_rows]))
         x3, h, volume, rows, sign = self._sampling_sources(q, qh[0] if qh.size else 0.0)
-        offsets, neighbours = self._search(q, qh, x3, h)
-        return q, qh, x3, h, volume, rows, sign, offsets, neighbours
+        fields = np.empty((rows.size, len(columns)))
+        for k, (column, axis) in enumerate(columns):
+            fields[:, k] = column[rows] if axis is None else column[rows] * sign[:, axis]
+        values, coverage, nearest = fit_at_points(q, qh, x3, h, volume, fields, self.dim)
+        return values, coverage, np.where(nearest >= 0, rows[nearest], -1)
 
     def sample(self, points, names=("pressure",)):
         """``{name: array}`` at 3D ``points`` (m, 3) for names in
-        ``core.protocol.SAMPLE_NAMES`` (coordinates: ``core.coordinates``): linear MLS over the fluid and buffer particles in
-        reach (``sph.sampling``; NaN where none is), the material of the nearest one (-1
-        where none is).  Axisymmetric runs map points to r = hypot(x, z), z = y."""
+        ``core.protocol.SAMPLE_NAMES`` (coordinates: ``core.coordinates``): linear MLS
+        over the fluid and buffer particles in reach (``sph.sampling``; NaN where none
+        is), the material of the nearest one (-1 where none is)."""
         names = check_names(names)
         points = as_points(points)
         order = self._sampling_order(points)
@@ -834,33 +839,30 @@ class SPHSolver:
             out = self.sample(points[order], names)
             return {n: a[back] for n, a in out.items()}
         s = self.particles
-        q, qh, x3, h, volume, rows, sign, offsets, neighbours = self._sampling_lists(points)
-        include = np.ones(rows.size, dtype=np.bool_)
-        out = {}
         scalars = [n for n in names if n in SCALARS]
-        if scalars or "velocity" in names:
-            unique, inverse = np.unique(rows, return_inverse=True)
-            p = np.empty(unique.size)
-            c = np.empty(unique.size)
-            _equation_of_state(s.material[unique], self.materials.kinds, self.materials.params,
-                               s.density[unique], s.internal_energy[unique], p, c)
-            source = {"pressure": p[inverse], "density": s.density[rows],
-                      "internal_energy": s.internal_energy[rows], "sound_speed": c[inverse]}
-            columns = [source[n] for n in scalars]
-            if "velocity" in names:
-                v3 = _pad3(s.velocity[rows]) * sign
-                columns += [v3[:, 0], v3[:, 1], v3[:, 2]]
-            values = np.empty((q.shape[0], len(columns)))
-            mls_interpolate(offsets, neighbours, q, qh, x3, volume, h, self.dim, include,
-                            np.ascontiguousarray(np.stack(columns, axis=1)), values)
-            for k, n in enumerate(scalars):
-                out[n] = values[:, k].copy()
-            if "velocity" in names:
-                out["velocity"] = cartesian_velocity(points, self._geometry,
-                                                     values[:, len(scalars):])
+        columns = []
+        if scalars:
+            rows = self._eos_rows
+            p = np.zeros(s.n)
+            c = np.zeros(s.n)
+            p_rows, c_rows = np.empty(rows.size), np.empty(rows.size)
+            _equation_of_state(s.material[rows], self.materials.kinds, self.materials.params,
+                               s.density[rows], s.internal_energy[rows], p_rows, c_rows)
+            p[rows] = p_rows
+            c[rows] = c_rows
+            source = {"pressure": p, "density": s.density,
+                      "internal_energy": s.internal_energy, "sound_speed": c}
+            columns = [(source[n], None) for n in scalars]
+        if "velocity" in names:
+            columns += [(s.velocity[:, a], a) for a in range(self.dim)]
+        values, _, nearest = self._fit(points, columns)
+        out = {n: values[:, k].copy() for k, n in enumerate(scalars)}
+        if "velocity" in names:
+            own = np.zeros((points.shape[0], 3))
+            own[:, :self.dim] = values[:, len(scalars):]
+            out["velocity"] = cartesian_velocity(points, self._geometry, own)
         if "material" in names:
-            _, nearest = self._coverage(q, qh, x3, h, volume, offsets, neighbours)
-            out["material"] = np.where(nearest >= 0, s.material[rows[nearest]], -1)
+            out["material"] = np.where(nearest >= 0, s.material[nearest], -1)
         return {n: out[n] for n in names}
 
     def _sampling_order(self, points):
@@ -872,13 +874,6 @@ class SPHSolver:
         order = spatial_order(points[:, :self.dim], SUPPORT * h)
         return None if np.all(order[1:] > order[:-1]) else order
 
-    def _coverage(self, q, qh, x3, h, volume, offsets, neighbours):
-        coverage = np.empty(q.shape[0])
-        nearest = np.empty(q.shape[0], dtype=np.int64)
-        coverage_and_nearest(offsets, neighbours, q, qh, x3, volume, h, self.dim,
-                             np.ones(x3.shape[0], dtype=np.bool_), coverage, nearest)
-        return coverage, nearest
-
     def owns(self, points):
         """True where the fluid and buffer particles cover the point: the kernel sum of
         their volumes there is at least ``sampling.COVERAGE``."""
@@ -888,8 +883,7 @@ class SPHSolver:
             back = np.empty_like(order)
             back[order] = np.arange(order.size)
             return self.owns(points[order])[back]
-        q, qh, x3, h, volume, _, _, offsets, neighbours = self._sampling_lists(points)
-        coverage, _ = self._coverage(q, qh, x3, h, volume, offsets, neighbours)
+        _, coverage, _ = self._fit(points, [])
         return coverage >= COVERAGE
 
     def is_sound(self, min_pressure):

@@ -76,59 +76,65 @@ def _offset_weight(x, j, points, q, hq, h, volume, dim):
     return d0, d1, d2, kernel_value(r, 0.5 * (hq + h[j]), dim) * volume[j]
 
 
+@njit(cache=True)
+def mls_fit(neighbours, points, q, hq, x, volume, h, dim, include, fields, out):
+    """Linear MLS fit of ``fields`` (N, k) at point ``q`` of ``points`` (m, 3) from the
+    sources ``neighbours`` flagged in ``include``, into ``out`` (k,): each value clipped to
+    the range of the source values; Shepard weights where the fit is ill-conditioned
+    (normalised pivot at most MIN_PIVOT); NaN where no source is in reach.  Distances are
+    scaled by the point's smoothing length ``hq``, so the pivot test is resolution
+    independent."""
+    nfield = fields.shape[1]
+    a = np.zeros((4, 4))
+    b = np.zeros(4)
+    wsum = 0.0
+    for j in neighbours:
+        if not include[j]:
+            continue
+        d0, d1, d2, w = _offset_weight(x, j, points, q, hq, h, volume, dim)
+        wsum += w
+        basis = (1.0, d0, d1, d2)
+        for u in range(4):
+            for v in range(4):
+                a[u, v] += w * basis[u] * basis[v]
+    for k in range(nfield):
+        out[k] = np.nan
+    if wsum <= 0.0:
+        return
+    for u in range(dim + 1, 4):
+        a[u, u] = 1.0
+    b[0] = 1.0
+    linear = _solve4(a, b) > MIN_PIVOT
+    low = np.full(nfield, np.inf)
+    high = np.full(nfield, -np.inf)
+    for k in range(nfield):
+        out[k] = 0.0
+    for j in neighbours:
+        if not include[j]:
+            continue
+        d0, d1, d2, w = _offset_weight(x, j, points, q, hq, h, volume, dim)
+        if w == 0.0:   # listed but out of reach (lists searched with a skin)
+            continue
+        if linear:
+            weight = w * (b[0] + b[1] * d0 + b[2] * d1 + b[3] * d2)
+        else:
+            weight = w / wsum
+        for k in range(nfield):
+            out[k] += weight * fields[j, k]
+            low[k] = min(low[k], fields[j, k])
+            high[k] = max(high[k], fields[j, k])
+    for k in range(nfield):
+        out[k] = min(max(out[k], low[k]), high[k])
+
+
 @njit(cache=True, parallel=True)
 def mls_interpolate(offsets, neighbours, points, point_h, x, volume, h, dim, include,
                     fields, out):
-    """Linear MLS interpolation of ``fields`` (N, k) at ``points`` (m, 3) into ``out``
-    (m, k), using the sources flagged in ``include``, each result clipped to the range of
-    the source values; Shepard weights where the fit is ill-conditioned.  Distances are
-    scaled by the point's h so the pivot test is resolution independent; NaN where no
-    source is in reach."""
-    nfield = fields.shape[1]
+    """``mls_fit`` at every point of ``points`` (m, 3) into ``out`` (m, k), the sources of
+    point q being ``neighbours[offsets[q]:offsets[q + 1]]``."""
     for q in prange(points.shape[0]):
-        a = np.zeros((4, 4))
-        b = np.zeros(4)
-        hq = point_h[q]
-        wsum = 0.0
-        for s in range(offsets[q], offsets[q + 1]):
-            j = neighbours[s]
-            if not include[j]:
-                continue
-            d0, d1, d2, w = _offset_weight(x, j, points, q, hq, h, volume, dim)
-            wsum += w
-            basis = (1.0, d0, d1, d2)
-            for u in range(4):
-                for v in range(4):
-                    a[u, v] += w * basis[u] * basis[v]
-        for k in range(nfield):
-            out[q, k] = np.nan
-        if wsum <= 0.0:
-            continue
-        for u in range(dim + 1, 4):
-            a[u, u] = 1.0
-        b[0] = 1.0
-        linear = _solve4(a, b) > MIN_PIVOT
-        low = np.full(nfield, np.inf)
-        high = np.full(nfield, -np.inf)
-        for k in range(nfield):
-            out[q, k] = 0.0
-        for s in range(offsets[q], offsets[q + 1]):
-            j = neighbours[s]
-            if not include[j]:
-                continue
-            d0, d1, d2, w = _offset_weight(x, j, points, q, hq, h, volume, dim)
-            if w == 0.0:   # listed but out of reach (lists searched with a skin)
-                continue
-            if linear:
-                weight = w * (b[0] + b[1] * d0 + b[2] * d1 + b[3] * d2)
-            else:
-                weight = w / wsum
-            for k in range(nfield):
-                out[q, k] += weight * fields[j, k]
-                low[k] = min(low[k], fields[j, k])
-                high[k] = max(high[k], fields[j, k])
-        for k in range(nfield):
-            out[q, k] = min(max(out[q, k], low[k]), high[k])
+        mls_fit(neighbours[offsets[q]:offsets[q + 1]], points, q, point_h[q], x, volume, h,
+                dim, include, fields, out[q])
 
 
 def box_wall_ghosts(lo, hi, dx, layers, walls):
