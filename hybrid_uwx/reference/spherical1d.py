@@ -22,10 +22,15 @@ V_j = (4 pi / 3)(r_{j+1}^3 - r_j^3).
   Node masses M_i = (m_{i-1} + m_i)/2 are fixed, so total energy sum m e + sum M u^2/2 is
   conserved to round-off (plus the work of the outer boundary pressure, for a free boundary).
 * Time integration: predictor (half step with the pressures of t^n) - corrector (full step
-  with the half-step pressures), second order; time step
-  dt = CFL min_j dr_j / (Q_j + sqrt(Q_j^2 + c_j^2)), Q_j = C_L c_j + C_Q |du_j|.
+  with the half-step pressures), second order.  Time step: the first is
+  dt = CFL min_j dr_j / (Q_j + sqrt(Q_j^2 + c_j^2)), Q_j = C_L c_j + C_Q |du_j|, on the
+  initial state; each later one is CFL times the same signal time on the previous step's
+  half-step state (which saves a separate EOS pass), allowed to grow by at most
+  ``DT_GROWTH`` (10 %) over the previous step.  ``SphericalCharge1D`` carries that estimate
+  in its state (``next_dt``), so a run through the driver and ``run_reference`` take the
+  same steps.
 
-Set-up (instantaneous constant-volume detonation, physics.md 2.1): JWL products at
+Set-up (instantaneous constant-volume detonation, docs/theory.md): JWL products at
 rho0 = 1630 kg/m^3 with e0 (8.38 GPa) for r < r0, Mie-Gruneisen water at rest at
 1e5 Pa (rho 1000, e0 = p0/(gamma0 rho0)) out to the outer radius; the charge surface is a
 Lagrangian node.  The outer boundary is rigid (u = 0) by default, or free with the ambient
@@ -47,6 +52,7 @@ FREE = 1
 QUADRATIC_VISCOSITY = 1.5**2  # LS-DYNA Q1 = 1.5, enters squared
 LINEAR_VISCOSITY = 0.25  # damps the post-shock ringing left by the LS-DYNA default 0.06
 FOUR_PI = 4.0 * np.pi
+DT_GROWTH = 1.1  # largest ratio of a time step to the previous one
 
 
 @njit(cache=True)
@@ -241,18 +247,22 @@ def gauge_pressures(radius, energy, cell_mass, material, kinds, params, gauge_ra
 
 
 @njit(cache=True)
+def next_time_step(dt_estimate, dt, cfl):
+    """The step after one of ``dt``: CFL times the signal time of its half-step state, at
+    most ``DT_GROWTH`` times ``dt``."""
+    return min(cfl * dt_estimate, DT_GROWTH * dt)
+
+
+@njit(cache=True)
 def integrate_with_gauges(radius, velocity, energy, cell_mass, node_mass, material, kinds,
                           params, quadratic_viscosity, linear_viscosity, outer_boundary,
-                          outer_pressure, cfl, time, t_end, gauge_radii, times_out,
+                          outer_pressure, cfl, time, t_end, dt, gauge_radii, times_out,
                           pressures_out):
-    """Step until t_end or until the output buffers are full, recording the gauge pressures
-    after every step.  The first dt is ``stable_time_step``; the next ones come from the
-    half-step state of the previous step (CFL times its signal time), allowed to grow by
-    at most 10 % a step.  Returns (time, boundary work, records)."""
+    """Step from ``time`` with a first step ``dt`` until t_end or until the output buffers
+    are full, recording the gauge pressures after every step; each later step is
+    ``next_time_step``.  Returns (time, boundary work, records, the next step)."""
     n_recorded = 0
     boundary_work = 0.0
-    dt = stable_time_step(radius, velocity, energy, cell_mass, material, kinds, params,
-                          quadratic_viscosity, linear_viscosity, cfl)
     while time < t_end * (1.0 - 1e-12) and n_recorded < times_out.size:
         dt = min(dt, t_end - time)
         work, dt_estimate = advance_lagrangian(radius, velocity, energy, cell_mass, node_mass,
@@ -261,12 +271,12 @@ def integrate_with_gauges(radius, velocity, energy, cell_mass, node_mass, materi
                                                outer_pressure, dt)
         boundary_work += work
         time += dt
-        dt = min(cfl * dt_estimate, 1.1 * dt)
+        dt = next_time_step(dt_estimate, dt, cfl)
         times_out[n_recorded] = time
         gauge_pressures(radius, energy, cell_mass, material, kinds, params, gauge_radii,
                         pressures_out[:, n_recorded])
         n_recorded += 1
-    return time, boundary_work, n_recorded
+    return time, boundary_work, n_recorded, dt
 
 
 class SphericalCharge1D:
@@ -282,7 +292,10 @@ class SphericalCharge1D:
         ``water_mie_gruneisen()``.
     charge_specific_energy : J/kg of the charge cells (default: e0 of the JWL vector, the
         constant-volume detonation); ambient_pressure : Pa (absolute, default 1e5).
-    cfl : Courant number of ``stable_dt``.
+    cfl : Courant number of the time step.
+
+    ``stable_dt()`` is the step rule of the module docstring: ``stable_time_step`` on the
+    first call, then the estimate the last ``advance`` left in ``next_dt``.
     """
 
     def __init__(self, charge_mass=0.04, charge_density=1630.0, cell_size=None, n_cells=None,
@@ -335,10 +348,14 @@ class SphericalCharge1D:
         self.n_items = int(self.material.size)
         self.boundary_work = 0.0
         self.step_count = 0
+        self.next_dt = float("nan")  # no step taken yet: stable_dt computes it
 
     # --- protocol -------------------------------------------------------------------------
     def stable_dt(self):
-        """Largest stable time step [s] of the current state."""
+        """The next time step [s]: ``stable_time_step`` of the current state before the
+        first step, then ``next_time_step`` of the last one (module docstring)."""
+        if self.next_dt == self.next_dt:  # not NaN
+            return self.next_dt
         return float(stable_time_step(self.radius, self.velocity, self.energy, self.cell_mass,
                                       self.material, self.kinds, self.params,
                                       self.quadratic_viscosity, self.linear_viscosity,
@@ -346,11 +363,14 @@ class SphericalCharge1D:
 
     def advance(self, dt):
         """One predictor-corrector step of ``dt`` seconds."""
-        self.boundary_work += advance_lagrangian(
+        dt = float(dt)
+        work, dt_estimate = advance_lagrangian(
             self.radius, self.velocity, self.energy, self.cell_mass, self.node_mass,
             self.material, self.kinds, self.params, self.quadratic_viscosity,
-            self.linear_viscosity, self.outer_boundary, self.ambient_pressure, float(dt))[0]
-        self.time += float(dt)
+            self.linear_viscosity, self.outer_boundary, self.ambient_pressure, dt)
+        self.boundary_work += work
+        self.next_dt = float(next_time_step(dt_estimate, dt, self.cfl))
+        self.time += dt
         self.step_count += 1
 
     def _thermodynamics(self):
@@ -432,7 +452,8 @@ class SphericalCharge1D:
                 "node_mass": self.node_mass.copy(), "material": self.material.copy(),
                 "kinds": self.kinds.copy(), "params": self.params.copy(),
                 "time": self.time, "boundary_work": self.boundary_work,
-                "step_count": self.step_count, "interface_node": self.interface_node}
+                "step_count": self.step_count, "interface_node": self.interface_node,
+                "next_dt": self.next_dt}
 
     def set_state(self, state):
         """Restore what ``get_state`` returned."""
@@ -444,6 +465,7 @@ class SphericalCharge1D:
         self.boundary_work = float(state["boundary_work"])
         self.step_count = int(state["step_count"])
         self.interface_node = int(state["interface_node"])
+        self.next_dt = float(state.get("next_dt", float("nan")))
         self.n_items = int(self.material.size)
 
 
@@ -465,12 +487,12 @@ def run_reference(charge_mass=0.04, dx=1.0e-4, t_end=150.0e-6, gauge_radii=(0.12
     while solver.time < t_end * (1.0 - 1e-12):
         times_out = np.empty(chunk)
         pressures_out = np.empty((gauge_radii.size, chunk))
-        time, work, n_recorded = integrate_with_gauges(
+        time, work, n_recorded, solver.next_dt = integrate_with_gauges(
             solver.radius, solver.velocity, solver.energy, solver.cell_mass,
             solver.node_mass, solver.material, solver.kinds, solver.params,
             solver.quadratic_viscosity, solver.linear_viscosity, solver.outer_boundary,
-            solver.ambient_pressure, solver.cfl, solver.time, t_end, gauge_radii,
-            times_out, pressures_out)
+            solver.ambient_pressure, solver.cfl, solver.time, t_end, solver.stable_dt(),
+            gauge_radii, times_out, pressures_out)
         solver.time = time
         solver.boundary_work += work
         solver.step_count += n_recorded
