@@ -2,6 +2,7 @@
 parameter once with type, unit, default and description, loads under its schema, prints
 its table with ``hybrid-uwx cases --describe``, and rejects values just outside each
 declared bound with a message naming key and value."""
+import importlib
 import shutil
 import subprocess
 import sys
@@ -45,8 +46,31 @@ def test_builtin_case_loads_with_its_defaults(name):
     case = load_case(name)
     _, schema = case_schema(name)
     assert set(case.values) == set(schema)
+    units = _units(name, case)
     for key, p in schema.items():
-        assert case[key] == p.default and type(case[key]) is TYPES[p.type], key
+        expected = p.default if p.scaled is None else p.scaled * units[p.unit]
+        assert case[key] == expected and type(case[key]) is TYPES[p.type], key
+
+
+def _units(name, case):
+    """The case module's units of its scaled defaults (none for a case without them)."""
+    module = importlib.import_module(f"hybrid_uwx.cases.{case.setup}")
+    return module.scales(case.values) if hasattr(module, "scales") else {}
+
+
+@pytest.mark.parametrize("name", [n for n in CASES if n.startswith("undex")])
+def test_undex_lengths_and_end_time_scale_with_the_charge_radius(name):
+    """Hopkinson scaling of the defaults: with charge_mass alone changed, every scaled
+    length grows as r0 (cube root of the mass) and the end time as r0 / c."""
+    small, large = load_case(name), load_case(name, ["charge_mass=0.5"])
+    ratio = (0.5 / 0.04) ** (1.0 / 3.0)
+    _, schema = case_schema(name)
+    scaled = [key for key, p in schema.items() if p.scaled is not None]
+    assert "t_end" in scaled
+    for key in scaled:
+        assert large[key] == pytest.approx(ratio * small[key], rel=1e-12), key
+    unscaled = [key for key in schema if key not in scaled + ["charge_mass"]]
+    assert all(large[key] == small[key] for key in unscaled)
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -55,10 +79,18 @@ def test_describe_prints_one_row_per_parameter(name):
                           timeout=60)
     assert proc.returncode == 0, proc.stderr
     _, schema = case_schema(name)
-    rows = {line.split()[0]: line.split() for line in proc.stdout.splitlines()[3:] if line.strip()}
+    body = proc.stdout.split("\n\n")[1]
+    rows = {line.split()[0]: line.split() for line in body.splitlines()[1:] if line.strip()}
     assert sorted(rows) == sorted(schema)
     for key, p in schema.items():
-        assert rows[key][1] == p.type and rows[key][2] == p.unit and rows[key][3] == repr(p.default)
+        assert rows[key][1] == p.type and rows[key][2] == p.unit
+        if p.scaled is None:
+            assert rows[key][3] == repr(p.default)
+        else:  # "27.74 r0 (= 0.5001)": the multiple, then its value at the defaults
+            assert float(rows[key][3]) == p.scaled and rows[key][4] in ("r0", "r0/c")
+    scaled = [key for key, p in schema.items() if p.scaled is not None]
+    if scaled:
+        assert ("Scales with the case: " + ", ".join(scaled)) in proc.stdout
 
 
 def test_describe_into_a_closed_pipe_ends_quietly():

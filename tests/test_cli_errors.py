@@ -80,7 +80,7 @@ def _rows(tmp):
          ["'size'", "20 r0"]),
         ("charge-too-coarse", ["run", "undex-3d", "--set", "dx=0.012", "--out", out],
          ["'dx'", "0.012", "coarse"]),
-        ("charge-fills-domain", ["run", "undex-3d", "--set", "charge_mass=20", "--set", "dx=0.02",
+        ("charge-fills-domain", ["run", "undex-3d", "--set", "charge_mass=20", "--set", "dx=0.02", "--set", "size=0.5",
                                  "--out", out], ["'size'"]),
         ("far-field-band-outside", ["run", "undex-far-fv", "--set", "geometry=octant3d",
                                     "--set", "fine_band_lo_over_r0=3", "--set",

@@ -1,6 +1,7 @@
 """Free-field underwater explosion in 3D SPH (the issue's test case 1 by default).
 
-A TNT sphere (0.04 kg, 1630 kg/m^3, r0 = 18.0 mm) at the centre of a 0.5 m water cube,
+A TNT sphere (0.04 kg, 1630 kg/m^3, r0 = 18.0 mm by default) at the centre of a water cube
+(0.5 m, 27.74 r0, by default),
 detonated instantaneously (``sph.charge``): JWL products at 8.38 GPa in Mie-Gruneisen water
 at 1e5 Pa.  By default one octant is simulated, with symmetry planes x = 0, y = 0, z = 0
 (mirror images); the outer faces carry an absorbing sponge layer (``sph.far_field``).
@@ -15,24 +16,13 @@ from ..reference.empirical import TNT_DENSITY, charge_radius
 from ..sph.charge import octant_lattice, place_charge
 from ..sph.solver import Materials, SPHConfig, SPHSolver
 from ..sph.state import make_state
-from .undex_1d import RELATIVE_STANDOFFS, summarize  # noqa: F401  (summary hook)
+from .undex_1d import RELATIVE_STANDOFFS, check_spacing, standoffs
+from .undex_1d import SCALES_NOTE, scales, summarize  # noqa: F401  (the case hooks)
 
 WATER = 0
 PRODUCTS = 1
 DIRECTIONS = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0),
               "d": tuple(np.full(3, 1.0 / np.sqrt(3.0)))}
-
-
-def standoffs(case):
-    """R/r0 of the gauge shells, from the 'gauge_standoffs' text (default 7 and 9)."""
-    try:
-        values = tuple(float(v) for v in case["gauge_standoffs"].split(",") if v.strip())
-    except ValueError:
-        values = ()
-    if not values or min(values) <= 1.0:
-        raise UserError(f"parameter 'gauge_standoffs' = {case['gauge_standoffs']!r} must be "
-                        "comma-separated numbers R/r0 > 1, e.g. \"7,9\"")
-    return values
 
 
 def gauge_points(charge_mass, relative_standoffs=RELATIVE_STANDOFFS):
@@ -46,9 +36,7 @@ def check(case):
     r0 = charge_radius(case["charge_mass"], TNT_DENSITY)
     half = 0.5 * case["size"]
     far_standoff = max(standoffs(case))
-    if case["dx"] > 0.5 * r0:
-        raise UserError(f"parameter 'dx' = {case['dx']:g} m is too coarse: the charge radius "
-                        f"{r0:.4g} m needs at least 2 particle spacings")
+    check_spacing(case)
     far = far_standoff * r0
     if far + case["sponge_width"] + 2.0 * case["h_over_dx"] * case["dx"] > half:
         raise UserError(f"parameter 'size' = {case['size']:g} m is too small: the gauge at "

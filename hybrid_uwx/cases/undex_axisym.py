@@ -14,8 +14,9 @@ from ..reference.empirical import TNT_DENSITY, charge_radius
 from ..sph.axisymmetric import ring_mass
 from ..sph.solver import SPHConfig, SPHSolver
 from ..sph.state import make_state
-from .undex_1d import RELATIVE_STANDOFFS, summarize  # noqa: F401  (summary hook)
-from .undex_3d import PRODUCTS, WATER, materials, standoffs
+from .undex_1d import RELATIVE_STANDOFFS, standoffs
+from .undex_1d import SCALES_NOTE, scales, summarize  # noqa: F401  (the case hooks)
+from .undex_3d import PRODUCTS, WATER, materials
 from .undex_3d import check as check_3d
 
 DIRECTIONS = {"z": (0.0, 1.0), "r": (1.0, 0.0), "d": (np.sqrt(0.5), np.sqrt(0.5))}

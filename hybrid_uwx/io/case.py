@@ -16,6 +16,17 @@ A built-in case is ``hybrid_uwx/cases/<name>.toml``::
     max = 1.0
     description = "artificial viscosity coefficient"
 
+A parameter with a length (unit "m") or a time (unit "s") may instead take a default that
+scales with the case, under [scaled_defaults] (in the case file or an include)::
+
+    [scaled_defaults]                # lengths in charge radii r0, times in r0 / c
+    size = 27.74
+    t_end = 10.0
+
+The case module's ``scales(values)`` gives the length and time units ({"m": r0,
+"s": r0 / c}) from the other parameters (the charge mass); a value the user sets stays
+absolute.  ``describe`` shows both the multiple and its value at the default charge.
+
 Parameters every case has (dx, t_end, output and checkpoint cadence, ...) are declared in
 ``hybrid_uwx/cases/_common.toml``; a case may also ``include = ["sph"]`` to take the
 parameter declarations of ``_sph.toml`` (files starting with "_" are such includes).  Each
@@ -42,6 +53,8 @@ import tomli_w
 from ..errors import SchemaError, UserError
 
 TYPES = {"float": float, "int": int, "bool": bool, "str": str}
+# what a scaled default multiplies, by the parameter's unit
+SCALED_UNITS = {"m": "r0", "s": "r0/c"}
 # what a parameter declaration may say; "type", "unit", "default", "description" are required
 SPEC_REQUIRED = ("type", "unit", "default", "description")
 SPEC_OPTIONAL = ("min", "max", "min_exclusive", "max_exclusive", "choices")
@@ -68,6 +81,7 @@ class Parameter:
     min_exclusive: float | None = None
     max_exclusive: float | None = None
     choices: tuple | None = None
+    scaled: float | None = None   # default = scaled x the case's unit of this length/time
 
     def allowed(self):
         """Human description of the allowed values."""
@@ -228,7 +242,19 @@ def case_schema(name):
         if key not in schema:
             raise SchemaError(f"{name}.toml: [defaults] sets '{key}', which no schema declares")
         schema[key] = Parameter(**{**schema[key].__dict__, "default": value})
+    for source, where in sources:
+        for key, multiple in source.get("scaled_defaults", {}).items():
+            if key not in schema:
+                raise SchemaError(f"{where}: [scaled_defaults] sets '{key}', which no schema "
+                                  "declares")
+            if schema[key].unit not in SCALED_UNITS or not (
+                    isinstance(multiple, (int, float)) and multiple > 0):
+                raise SchemaError(f"{where}: [scaled_defaults] {key} must be a positive number "
+                                  f"and '{key}' a length or time (unit m or s)")
+            schema[key] = Parameter(**{**schema[key].__dict__, "scaled": float(multiple)})
     for key, p in schema.items():
+        if p.scaled is not None:
+            continue
         try:
             p.check(p.default, name)
         except UserError as err:
@@ -326,25 +352,50 @@ def load_case(case=DEFAULT_CASE, overrides=None):
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             raise UserError(f"unknown parameter '{key}' for case '{name}'{hint}: allowed are "
                             + ", ".join(sorted(schema)))
-    resolved = {key: p.check(values.get(key, p.default), name) for key, p in schema.items()}
+    module = importlib.import_module(f"hybrid_uwx.cases.{ctable['setup']}")
+    resolved = {key: p.check(values.get(key, p.default), name) for key, p in schema.items()
+                if p.scaled is None or key in values}
+    _resolve_scaled(schema, resolved, module, name)
     result = Case(name=name, description=ctable["description"], setup=ctable["setup"],
-                  schema=schema, values=resolved)
+                  schema=schema, values={key: resolved[key] for key in schema})
     _check_common(result)
-    module = importlib.import_module(f"hybrid_uwx.cases.{result.setup}")
     if hasattr(module, "check"):
         module.check(result)
     return result
+
+
+def _resolve_scaled(schema, resolved, module, name):
+    """Fill in the scaled defaults the user did not set, in the units ``module.scales``
+    gives for the other values."""
+    missing = [key for key, p in schema.items() if key not in resolved]
+    if missing:
+        units = module.scales(resolved)
+        for key in missing:
+            p = schema[key]
+            resolved[key] = p.check(p.scaled * units[p.unit], name)
 
 
 def describe(name):
     """Table of a case's parameters: name, type, unit, default, allowed, description."""
     table, schema = case_schema(name)
     rows = [("parameter", "type", "unit", "default", "allowed", "description")]
+    scaled = [p for p in schema.values() if p.scaled is not None]
+    if scaled:
+        module = importlib.import_module(f"hybrid_uwx.cases.{table['setup']}")
+        units = module.scales({k: p.default for k, p in schema.items() if p.scaled is None})
     for p in schema.values():
-        rows.append((p.name, p.type, p.unit, repr(p.default), p.allowed(),
+        default = repr(p.default)
+        if p.scaled is not None:
+            default = f"{p.scaled:g} {SCALED_UNITS[p.unit]} (= {p.scaled * units[p.unit]:.4g})"
+        rows.append((p.name, p.type, p.unit, default, p.allowed(),
                      " ".join(p.description.split())))
     widths = [max(len(str(r[k])) for r in rows) for k in range(5)]
     lines = [f"{name}: {table['description']}", ""]
     for r in rows:
         lines.append("  ".join(str(r[k]).ljust(widths[k]) for k in range(5)) + "  " + r[5])
+    if scaled:
+        lines += ["", "Scales with the case: " + ", ".join(p.name for p in scaled)
+                  + " default to multiples of " + getattr(module, "SCALES_NOTE", "its units")
+                  + "; the values in brackets are those at the defaults.  A value you set is "
+                  "absolute."]
     return "\n".join(lines)
