@@ -89,10 +89,11 @@ def _cmd_validate(args):
             print(f"plot: {path}")
     failed = [c["name"] for c in report["checks"] if not c["pass"]]
     if failed:
-        print(f"hybrid-uwx validate: FAILED {len(failed)} of {len(report['checks'])} checks: "
-              + "; ".join(failed))
+        print(f"hybrid-uwx validate: FAILED {len(failed)} of {len(report['checks'])} checks "
+              "(accuracy and consistency): " + "; ".join(failed))
         return 1
-    print(f"hybrid-uwx validate: all {len(report['checks'])} checks passed")
+    print(f"hybrid-uwx validate: all {len(report['checks'])} checks passed (accuracy and "
+          "consistency)")
     return 0
 
 
@@ -138,13 +139,16 @@ def build_parser():
     cases.set_defaults(func=_cmd_cases)
     info = sub.add_parser("info", help="versions, threads and threading layer")
     info.set_defaults(func=_cmd_info)
-    val = sub.add_parser("validate", help="axisymmetric vs 3D SPH shock vs the 1D reference "
-                         "and Zamyshlyaev, in one table (exit 1 if a check fails)")
+    val = sub.add_parser("validate", help="the SPH shock runs against the 1D reference and "
+                         "Zamyshlyaev (accuracy), against each other (consistency), and their "
+                         "cost, in one table (exit 1 if a checked line fails)")
     speed = val.add_mutually_exclusive_group()
     speed.add_argument("--quick", action="store_true",
-                       help="coarse 3D (the default; minutes on a workstation)")
+                       help="axisymmetric 1 mm, 3D and axisymmetric 4 mm (the default; about "
+                       "10 min on two cores)")
     speed.add_argument("--full", action="store_true",
-                       help="finest spacings (hours; resumes from checkpoints)")
+                       help="3D at 3 mm, held-out gauges at 5 and 12 r0, a finer 1D reference "
+                       "(about 30 min on two cores; resumes from checkpoints)")
     val.add_argument("--json", metavar="FILE", help="write the numbers as JSON")
     val.add_argument("--plots", metavar="DIR", help="write pressure-history PNGs")
     val.add_argument("--out", help="folder of the runs (default runs/validate-<mode>)")

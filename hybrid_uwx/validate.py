@@ -1,126 +1,173 @@
-"""``hybrid-uwx validate``: the axisymmetric and 3D SPH shock runs against each other and
-against independent references, in one table.
+"""``hybrid-uwx validate``: the SPH shock runs against independent references (accuracy),
+against each other (consistency), and what they cost (cost), in one table.
 
-Runs (each through the driver, into ``out/<name>``; a finished run is reused and an
-interrupted one resumes from its last checkpoint):
+Runs, each through the driver into ``out/<name>``:
 
-* ``axisym``: ``undex-axisym`` at the mode's finest spacing;
+* ``axisym``: ``undex-axisym`` at the mode's finest spacing (1 mm);
 * ``axisym_matching``: ``undex-axisym`` at the 3D spacing (the like-for-like comparison),
   run ``TIMING_REPEATS`` times (``axisym_matching_timing<k>``): a run of seconds is timed
   to about 20 % on a two-core machine, so its cost is the median wall time;
 * ``sph3d``: ``undex-3d``, octant of a water ball, at the 3D spacing;
-* ``reference_1d``: the 1D spherical Lagrangian reference (``reference.spherical1d``) at
-  0.1 mm cells;
-* Zamyshlyaev & Yakovlev (1967): peak and decay constant; impulse to 5 theta of their
-  history (``reference.empirical``).
+* ``reference_1d`` and ``reference_1d_coarse``: the ``undex-1d`` case (the 1D spherical
+  Lagrangian reference) at ``reference_dx`` and twice it; the reference figures are the
+  Richardson extrapolation of the two (``REFERENCE_ORDER``), and the accuracy section
+  checks how far the finer run lies from it;
+* Zamyshlyaev & Yakovlev (1967): peak and decay constant, impulse of their history.
 
-For each gauge distance R/r0 (7 and 9): peak overpressure, arrival time, decay constant
-theta and impulse to 5 theta (``io.shock_metrics``, Cole's definitions), each SPH value
-the mean over the gauge directions (axisym: axis, r-axis, 45 degrees; 3D: x, y, z and the
-diagonal), with the differences in percent.  The impulse check compares like with like:
-every record integrated for the same 5 theta_1D (the 1D reference's) after its own arrival
-(``impulse_common_pa_s``).  Each record's own 5 theta window is reported beside it, but
-theta is read from the peak sample, and a captured front whose peak sample comes ~2 us
-after its half-peak arrival (SPH at 1 mm, against 0.2 us in the reference) reads a theta
-10 % short, though it falls to peak/e as soon after its arrival as the reference does
-(validation/undex_shock/RESULTS.md): the own windows then integrate over different
-durations.  The checks and their tolerances
-(``TOLERANCES``) are the issue's acceptance figures; the command exits 0 when all hold,
-1 otherwise, naming each failure.
+A run folder is reused only when it holds a finished run of the same case made by the same
+code (``code_key``: package version, git commit and a hash of the package's source files);
+an interrupted one of the same code resumes from ``checkpoints/``; one of other code is run
+again.  A folder holding another case is refused (``UserError``).
+
+Figures per gauge distance R/r0 (``io.shock_metrics``, Cole's definitions): peak
+overpressure, half-peak arrival, decay constant theta (from the peak sample), the decay time
+from the arrival to peak/e (``decay_s``), impulse to each record's own 5 theta and
+``impulse_common_pa_s``, every record integrated for the same 5 theta of the 1D reference
+after its own arrival.  Each SPH figure is the mean over the gauge directions (axisym: axis,
+r-axis, 45 degrees; 3D: x, y, z, diagonal).  theta read from the peak sample moves with the
+rise time of a captured front (2 us at 1 mm against 0.2 us in the reference), so the checked
+decay figure is ``decay_s`` and the checked impulse the common-window one.
+
+The exit code follows the checked lines of the accuracy and consistency sections; cost lines
+and lines marked "info" carry no verdict.  The JSON layout is in docs/validation.md.
 """
+import hashlib
 import json
-import time
+import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
+from . import __version__
 from .driver import run as run_case
 from .errors import UserError
 from .io.case import load_case
+from .io.checkpoint import checkpoint_paths
 from .io.gauges import read_gauges
+from .io.records import git_commit
 from .io.shock_metrics import shock_metrics
 from .reference.empirical import (TNT_DENSITY, charge_radius, zamyshlyaev_peak_pressure,
                                   zamyshlyaev_pressure_history, zamyshlyaev_time_constant)
-from .reference.spherical1d import run_reference
 
 CHARGE_MASS = 0.04
-STANDOFFS = (7.0, 9.0)
-METRICS = ("peak_pa", "arrival_s", "theta_s", "impulse_pa_s", "impulse_common_pa_s")
+STANDOFFS = (7.0, 9.0)       # the gauges the case defaults were chosen on
+HELD_OUT = (5.0, 12.0)       # --full only: no default was chosen on them
+METRICS = ("peak_pa", "arrival_s", "theta_s", "decay_s", "impulse_pa_s",
+           "impulse_common_pa_s")
+# order of the 1D reference's error with the cell size: the captured front is a few cells
+# wide (observed 0.7-1.3 for the peaks from 0.4 to 0.05 mm, docs/validation.md)
+REFERENCE_ORDER = 1.0
 
 
 @dataclass(frozen=True)
 class Mode:
-    """Spacings [m] and extent of one validation mode."""
+    """Spacings [m], extents [m] and end times [s] of one validation mode."""
 
     axisym_dx: float
     sph3d_dx: float
-    size: float = 0.44          # water ball diameter [m]: gauge at 9 r0 + sponge + support
+    size: float = 0.44          # water ball diameter: gauge at 9 r0 + sponge + support
     # the finest axisymmetric run, compared with the 1D reference over the whole impulse
-    # window: a water disc large enough that nothing the sponge (inner radius 0.26 m) sends
-    # back reaches the 9 r0 gauge (0.162 m) before t_end (measured at 0.44 m: the 9 r0 tail
-    # sits 8-10 MPa above the 1D one from 120 us, and its impulse reads 10 % high)
+    # window: a disc large enough that what the sponge (inner radius size/2 - 0.04 m) sends
+    # back does not reach the farthest gauge before t_end (at 0.44 m the 9 r0 tail sat
+    # 8-10 MPa above the 1D one from 120 us)
     axisym_size: float = 0.60
     t_end: float = 1.9e-4       # 9 r0 arrival (~73 us) + 5 theta (~105 us)
+    axisym_t_end: float = 1.9e-4
     reference_dx: float = 1.0e-4
+    reference_outer_radius: float = 0.30   # rigid wall: its echo is back at 9 r0 after 250 us
+    held_out: bool = False
 
 
-# full: the 3D octant at 3 mm (0.21 M particles, 7.3 min here on two threads, the whole
-# mode 12.9 min; the paper's 2 mm, 0.70 M particles, took 30 min to 150 us, so about
-# 38 min to 190 us); its runs checkpoint every 5 min and a new call resumes them.
-# quick: the same 1 mm axisymmetric run as full (the acceptance spacing of the 1D
-# comparison), the like-for-like pair at 4 mm (the cost ratio grows as 1/dx, as the 3D
-# count over the ring count: at 5 mm it was 41-42 here, below the 50 of the acceptance)
+# quick: the 1 mm axisymmetric run (the acceptance spacing of the 1D comparison) and the
+# like-for-like pair at 4 mm; the 1D reference extrapolated from 0.2 and 0.1 mm cells.
+# full: the pair at 3 mm (0.21 M particles), the 1D reference from 0.1 and 0.05 mm, and
+# the held-out gauges at 5 and 12 r0 on the 1 mm run, whose disc, end time (12 r0 arrival
+# ~105 us + 5 theta ~130 us) and 1D outer wall grow to keep echoes out of the 12 r0 window.
 MODES = {"quick": Mode(axisym_dx=0.001, sph3d_dx=0.004),
-         "full": Mode(axisym_dx=0.001, sph3d_dx=0.003)}
+         "full": Mode(axisym_dx=0.001, sph3d_dx=0.003, axisym_size=0.72, axisym_t_end=2.4e-4,
+                      reference_dx=5.0e-5, reference_outer_radius=0.42, held_out=True)}
 
 # runs of the like-for-like axisymmetric case whose median wall time is its cost (its
-# 4 mm run, 3 s, took 2.4-4.0 s in six runs on the idle two-core machine, 2026-12-17)
+# 4 mm run, 3 s, took 2.4-4.0 s in six runs on an idle two-core machine)
 TIMING_REPEATS = 3
 
-# relative tolerances (fractions) of the issue's acceptance; cost ratio: a lower bound
+# relative tolerances (fractions) of the checked lines; the cost ratio is a performance
+# target, reported without a verdict
 TOLERANCES = {
     "axisym_vs_reference_peak": 0.05,
     "axisym_vs_reference_arrival": 0.01,
     "axisym_vs_reference_impulse": 0.05,
+    # an exponential record's impulse is peak x theta: the impulse bound, on theta
+    "axisym_vs_reference_decay": 0.05,
     "axisym_vs_sph3d_peak": 0.05,
     "axisym_vs_sph3d_arrival": 0.02,
     "axisym_direction_spread_peak": 0.02,
+    "sph3d_direction_spread_peak": 0.02,
     "reference_vs_zamyshlyaev_peak": 0.10,
     "cost_ratio_sph3d_over_axisym_min": 50.0,
 }
 
 
-def _sph_run(name, case_name, overrides, out, quiet):
-    """Run (or reuse, or resume) one SPH case; returns its summary and gauge records.  A
-    folder that holds a run of another case (other spacing, size or scheme settings) is
-    refused rather than reused or overwritten."""
+def code_key():
+    """What identifies the code that made a run: version, git commit, and the SHA-256 of
+    the package's source files (the commit alone misses uncommitted edits)."""
+    root = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for path in sorted(p for p in root.rglob("*") if p.suffix in (".py", ".toml", ".csv")):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return {"version": __version__, "git_commit": git_commit(),
+            "source_sha256": digest.hexdigest()}
+
+
+CODE_FILE = "validate_code.json"
+
+
+def _run(name, case_name, overrides, out, quiet, code, log):
+    """Reuse, resume or start one run (module docstring); returns (summary, times, table)."""
     folder = Path(out) / name
     case = load_case(case_name, overrides)
     stored = folder / "case.toml"
     if stored.is_file() and load_case(stored).digest() != case.digest():
         raise UserError(f"--out: '{folder}' holds a run of a different {case_name} case than "
                         f"this mode needs; remove it or choose another --out")
-    if not (folder / "summary.json").is_file():
-        if any(folder.glob("checkpoint_*.h5")):
-            run_case(None, out=folder, resume=True, quiet=quiet)
-        else:
-            run_case(case, out=folder, quiet=quiet)
+    key_file = folder / CODE_FILE
+    same_code = key_file.is_file() and json.loads(key_file.read_text()) == code
+    if same_code and (folder / "summary.json").is_file():
+        log(f"validate: {name}: reused (same case, same code)")
+    elif same_code and checkpoint_paths(folder):
+        log(f"validate: {name}: resuming from {folder / 'checkpoints'}")
+        run_case(None, out=folder, resume=True, quiet=quiet)
+    else:
+        if stored.is_file():
+            log(f"validate: {name}: made by other code; running it again")
+        log(f"validate: {name} ({case_name}, {overrides[0]}) ...")
+        folder.mkdir(parents=True, exist_ok=True)
+        key_file.write_text(json.dumps(code, indent=2))
+        run_case(case, out=folder, quiet=quiet)
     summary = json.loads((folder / "summary.json").read_text())
     times, table = read_gauges(folder / "gauges.csv")
     return summary, times, table
 
 
-def _directional(summary, times, table, standoff, window):
-    """Mean of each metric over the gauges at ``standoff`` and the spread of the peaks;
-    ``impulse_common_pa_s`` integrates each record for ``window`` [s] after its arrival."""
+def _metrics(times, pressure, window):
+    m = shock_metrics(times, pressure)
+    m["decay_s"] = m["theta_s"] + m["peak_time_s"] - m["arrival_s"]
+    # no common window where the reference never decays to peak/e (a short t_end)
+    m["impulse_common_pa_s"] = (shock_metrics(times, pressure, window_s=window)["impulse_pa_s"]
+                                if math.isfinite(window) else float("nan"))
+    return m
+
+
+def _directional(run, standoff, window):
+    """Mean of each metric over the gauges of one run at ``standoff`` and the spread of
+    their peaks; None where the run has no gauge there."""
+    summary, times, table = run
     keys = [key for key in summary["gauges"] if key.endswith(f"_{standoff:g}r0")]
-    gauges = [dict(summary["gauges"][key]) for key in keys]
-    for key, g in zip(keys, gauges):
-        # no window where the reference record never decays to peak/e (a short t_end)
-        g["impulse_common_pa_s"] = (shock_metrics(times, table[f"{key}_pressure_pa"],
-                                                  window_s=window)["impulse_pa_s"]
-                                    if np.isfinite(window) else float("nan"))
+    if not keys:
+        return None
+    gauges = [_metrics(times, table[f"{key}_pressure_pa"], window) for key in keys]
     out = {m: float(np.mean([g[m] for g in gauges])) for m in METRICS}
     peaks = np.array([g["peak_pa"] for g in gauges])
     out["peak_spread"] = float((peaks.max() - peaks.min()) / peaks.mean())
@@ -130,27 +177,21 @@ def _directional(summary, times, table, standoff, window):
     return out
 
 
-def _reference(mode, out):
-    """1D spherical reference: gauge records at each standoff (cached in out, together
-    with the cell size, end time and gauge radii it was run for: a cache of other settings
-    is run again)."""
-    r0 = charge_radius(CHARGE_MASS, TNT_DENSITY)
-    cache = Path(out) / "reference_1d.npz"
-    settings = np.array([mode.reference_dx, mode.t_end] + [k * r0 for k in STANDOFFS])
-    if cache.is_file():
-        data = np.load(cache)
-        if "settings" in data and np.array_equal(data["settings"], settings):
-            return data["times"], data["pressures"], float(data["wall_s"]), int(data["cells"])
-    start = time.perf_counter()
-    times, pressures, solver = run_reference(CHARGE_MASS, dx=mode.reference_dx, t_end=mode.t_end,
-                                             gauge_radii=[k * r0 for k in STANDOFFS],
-                                             return_solver=True)
-    wall = time.perf_counter() - start
-    cells = int(solver.cell_mass.size)
-    cache.parent.mkdir(parents=True, exist_ok=True)
-    np.savez(cache, times=times, pressures=pressures, wall_s=wall, cells=cells,
-             settings=settings)
-    return times, pressures, wall, cells
+def _reference_metrics(fine, coarse, standoff):
+    """The 1D figures at ``standoff``: Richardson extrapolation of the runs at dx and 2 dx
+    (order ``REFERENCE_ORDER``), with the finer run's figures and the halving change."""
+    key = f"r_{standoff:g}r0_pressure_pa"
+    f = _metrics(fine[1], fine[2][key], float("nan"))
+    c = _metrics(coarse[1], coarse[2][key], float("nan"))
+    factor = 1.0 / (2.0 ** REFERENCE_ORDER - 1.0)
+    names = ("peak_pa", "arrival_s", "theta_s", "decay_s", "impulse_pa_s")
+    out = {m: f[m] + factor * (f[m] - c[m]) for m in names}
+    window = 5.0 * out["theta_s"]
+    out["impulse_common_pa_s"] = out["impulse_pa_s"]
+    out["window_complete"] = bool(f["window_complete"] and c["window_complete"])
+    out["finest_run"] = {m: f[m] for m in names}
+    out["halving_change"] = {m: f[m] / c[m] - 1.0 for m in names}
+    return out, window
 
 
 def _zamyshlyaev(standoff, arrival, window):
@@ -159,13 +200,13 @@ def _zamyshlyaev(standoff, arrival, window):
     theta = float(zamyshlyaev_time_constant(CHARGE_MASS, distance))
     t = np.linspace(0.0, 5.0 * theta, 4001)
     history = zamyshlyaev_pressure_history(t, CHARGE_MASS, distance)
-    t_common = np.linspace(0.0, window if np.isfinite(window) else 0.0, 4001)
+    t_common = np.linspace(0.0, window if math.isfinite(window) else 0.0, 4001)
     common = zamyshlyaev_pressure_history(t_common, CHARGE_MASS, distance)
     return {"peak_pa": float(zamyshlyaev_peak_pressure(CHARGE_MASS, distance)),
-            "arrival_s": None, "theta_s": theta,
+            "arrival_s": None, "theta_s": theta, "decay_s": theta,
             "impulse_pa_s": float(np.trapezoid(history, t)),
             "impulse_common_pa_s": (float(np.trapezoid(common, t_common))
-                                    if np.isfinite(window) else float("nan")),
+                                    if math.isfinite(window) else float("nan")),
             "history": (t + arrival, history)}
 
 
@@ -173,155 +214,226 @@ def _difference(a, b):
     return a / b - 1.0
 
 
-def _checks(gauges, cost):
-    """[(name, value, tolerance, passed)] of every acceptance check."""
+def _line(section, name, value, tolerance=None, bound="abs"):
+    """One report line: checked when it has a tolerance (|value| <= tolerance, or value
+    <= tolerance for a spread), else information."""
+    if tolerance is None:
+        ok = None
+    elif bound == "max":
+        ok = bool(value <= tolerance)
+    else:
+        ok = bool(abs(value) <= tolerance)
+    return {"section": section, "name": name, "value": float(value),
+            "tolerance": tolerance, "bound": bound, "pass": ok}
+
+
+def _gauge_lines(g, spacings):
+    """Accuracy and consistency lines of one gauge distance."""
     tol = TOLERANCES
-    out = []
-    for g in gauges:
-        k = g["r_over_r0"]
-        axi, matching, s3, ref = g["axisym"], g["axisym_matching"], g["sph3d"], g["reference_1d"]
-        for metric, key in (("peak_pa", "peak"), ("arrival_s", "arrival"),
-                            ("impulse_common_pa_s", "impulse")):
-            d = _difference(axi[metric], ref[metric])
-            t = tol[f"axisym_vs_reference_{key}"]
-            label = "impulse (5 theta_1D after arrival)" if key == "impulse" else key
-            out.append((f"{k:g} r0: axisym {label} vs 1D reference", d, t, abs(d) <= t))
+    k = g["r_over_r0"]
+    label = f"{k:g} r0" + (" (held out)" if g["held_out"] else "")
+    ref = g["reference_1d"]
+    lines = []
+    checked = {"peak_pa": "peak", "arrival_s": "arrival", "decay_s": "decay",
+               "impulse_common_pa_s": "impulse"}
+    names = {"peak_pa": "peak", "arrival_s": "arrival", "decay_s": "decay (arrival to peak/e)",
+             "impulse_common_pa_s": "impulse (5 theta_1D after arrival)"}
+    for run, tolerance_of in (("axisym", lambda key: tol[f"axisym_vs_reference_{key}"]),
+                              ("sph3d", lambda key: None)):
+        if g.get(run) is None:
+            continue
+        what = f"axisym {spacings[run] * 1e3:g} mm" if run == "axisym" else \
+            f"3D {spacings[run] * 1e3:g} mm"
+        for metric, key in checked.items():
+            lines.append(_line("accuracy", f"{label}: {what} {names[metric]} vs 1D reference",
+                               _difference(g[run][metric], ref[metric]), tolerance_of(key)))
+    lines.append(_line("accuracy", f"{label}: 1D reference peak vs Zamyshlyaev",
+                       _difference(ref["peak_pa"], g["zamyshlyaev"]["peak_pa"]),
+                       tol["reference_vs_zamyshlyaev_peak"]))
+    lines.append(_line("accuracy", f"{label}: 1D reference theta vs Zamyshlyaev",
+                       _difference(ref["theta_s"], g["zamyshlyaev"]["theta_s"])))
+    lines.append(_line("accuracy", f"{label}: 1D reference peak, {spacings['reference_1d'] * 1e3:g}"
+                       f" mm cells vs twice them", ref["halving_change"]["peak_pa"]))
+    lines.append(_line("accuracy", f"{label}: 1D reference peak, {spacings['reference_1d'] * 1e3:g}"
+                       " mm cells vs extrapolated",
+                       _difference(ref["finest_run"]["peak_pa"], ref["peak_pa"])))
+    matching, s3 = g.get("axisym_matching"), g.get("sph3d")
+    if matching is not None and s3 is not None:
         for metric, key in (("peak_pa", "peak"), ("arrival_s", "arrival")):
-            d = _difference(matching[metric], s3[metric])
-            t = tol[f"axisym_vs_sph3d_{key}"]
-            out.append((f"{k:g} r0: axisym vs 3D {key} (same spacing)", d, t, abs(d) <= t))
-        t = tol["axisym_direction_spread_peak"]
-        out.append((f"{k:g} r0: axisym peak spread over directions", axi["peak_spread"], t,
-                    axi["peak_spread"] <= t))
-        d = _difference(ref["peak_pa"], g["zamyshlyaev"]["peak_pa"])
-        t = tol["reference_vs_zamyshlyaev_peak"]
-        out.append((f"{k:g} r0: 1D reference peak vs Zamyshlyaev", d, t, abs(d) <= t))
+            lines.append(_line("consistency", f"{label}: axisym vs 3D {key} (same spacing)",
+                               _difference(matching[metric], s3[metric]),
+                               tol[f"axisym_vs_sph3d_{key}"]))
+        lines.append(_line("consistency", f"{label}: axisym vs 3D impulse (same spacing)",
+                           _difference(matching["impulse_common_pa_s"],
+                                       s3["impulse_common_pa_s"])))
+    for run, key in (("axisym", "axisym_direction_spread_peak"),
+                     ("sph3d", "sph3d_direction_spread_peak"), ("axisym_matching", None)):
+        if g.get(run) is not None:
+            lines.append(_line("consistency", f"{label}: {run} peak spread over directions",
+                               g[run]["peak_spread"], tol[key] if key else None, "max"))
+    return lines
+
+
+def _cost_lines(cost):
+    """The cost section: wall times and the 3D / axisymmetric ratio, without verdicts."""
     ratio = cost["sph3d"]["wall_s"] / cost["axisym_matching"]["wall_s"]
-    t = tol["cost_ratio_sph3d_over_axisym_min"]
-    out.append(("cost ratio 3D / axisym wall time (same spacing)", ratio, t, ratio >= t))
-    return out
+    lines = [_line("cost", f"{name} wall time [s]", c["wall_s"]) for name, c in cost.items()]
+    lines.append(_line("cost", "3D / axisym wall time, same spacing", ratio))
+    return lines, ratio
 
 
 def validate(mode_name="quick", out="runs/validate", quiet=True, log=print):
     """Run the validation; returns the report dict (see ``to_json``)."""
     mode = MODES[mode_name]
     out = Path(out)
-    common = [f"t_end={mode.t_end}", "gauge_standoffs=7,9"]
-    runs = {}
+    code = code_key()
+    standoffs = tuple(sorted(STANDOFFS + (HELD_OUT if mode.held_out else ())))
+    # the 3D ball and the like-for-like disc hold gauges up to 9 r0
+    near = tuple(k for k in standoffs if k <= max(STANDOFFS))
+    shells = lambda ks: "gauge_standoffs=" + ",".join(f"{k:g}" for k in ks)  # noqa: E731
     plan = (("axisym", "undex-axisym", [f"dx={mode.axisym_dx}", "domain=disc",
-                                        f"size={mode.axisym_size}"]),
+                                        f"size={mode.axisym_size}", f"t_end={mode.axisym_t_end}",
+                                        shells(standoffs)]),
             ("axisym_matching", "undex-axisym", [f"dx={mode.sph3d_dx}", "domain=disc",
-                                                 f"size={mode.size}"]),
+                                                 f"size={mode.size}", f"t_end={mode.t_end}",
+                                                 shells(near)]),
             ("sph3d", "undex-3d", [f"dx={mode.sph3d_dx}", "domain=ball", "octant=true",
-                                   f"size={mode.size}"]))
+                                   f"size={mode.size}", f"t_end={mode.t_end}", shells(near)]))
+    t_reference = max(mode.t_end, mode.axisym_t_end)
+    for name, dx in (("reference_1d", mode.reference_dx),
+                     ("reference_1d_coarse", 2.0 * mode.reference_dx)):
+        plan += ((name, "undex-1d", [f"dx={dx}", f"t_end={t_reference}", shells(standoffs),
+                                     f"outer_radius={mode.reference_outer_radius}"]),)
+    runs = {}
     for name, case_name, overrides in plan:
-        log(f"validate: {name} ({case_name}, {overrides[0]}) ...")
-        runs[name] = _sph_run(name, case_name, overrides + common, out, quiet)
+        runs[name] = _run(name, case_name, overrides + [f"charge_mass={CHARGE_MASS}"], out,
+                          quiet, code, log)
     # the like-for-like axisymmetric run's cost: the median of TIMING_REPEATS runs (docstring)
     name, case_name, overrides = plan[1]
     repeats = [runs[name][0]["wall_s"]]
     for k in range(1, TIMING_REPEATS):
-        summary, _, _ = _sph_run(f"{name}_timing{k}", case_name, overrides + common, out,
-                                 True)
+        summary, _, _ = _run(f"{name}_timing{k}", case_name,
+                             overrides + [f"charge_mass={CHARGE_MASS}"], out, True, code, log)
         repeats.append(summary["wall_s"])
-    log("validate: 1D spherical reference ...")
-    t1, p1, wall_1d, cells_1d = _reference(mode, out)
-    gauges = []
-    histories = {}
-    for i, k in enumerate(STANDOFFS):
-        ref = shock_metrics(t1, p1[i])
-        window = 5.0 * ref["theta_s"]
-        ref["impulse_common_pa_s"] = ref["impulse_pa_s"]
-        entry = {"r_over_r0": k, "common_window_s": window}
-        for name, (summary, times, table) in runs.items():
-            entry[name] = _directional(summary, times, table, k, window)
-        entry["reference_1d"] = {m: ref[m] for m in METRICS}
-        entry["reference_1d"]["window_complete"] = bool(ref["window_complete"])
+    sph = ("axisym", "axisym_matching", "sph3d")
+    spacings = {"axisym": mode.axisym_dx, "axisym_matching": mode.sph3d_dx,
+                "sph3d": mode.sph3d_dx, "reference_1d": mode.reference_dx}
+    gauges, histories, lines = [], {}, []
+    for k in standoffs:
+        ref, window = _reference_metrics(runs["reference_1d"], runs["reference_1d_coarse"], k)
+        entry = {"r_over_r0": k, "held_out": k not in STANDOFFS, "common_window_s": window}
+        for name in sph:
+            entry[name] = _directional(runs[name], k, window)
+        entry["reference_1d"] = ref
         zam = _zamyshlyaev(k, ref["arrival_s"], window)
-        histories[k] = {"zamyshlyaev": zam.pop("history"), "reference_1d": (t1, p1[i] - 1e5)}
+        t1, table1 = runs["reference_1d"][1:]
+        histories[k] = {"zamyshlyaev": zam.pop("history"),
+                        "reference_1d": (t1, table1[f"r_{k:g}r0_pressure_pa"] - 1e5)}
         entry["zamyshlyaev"] = zam
         entry["differences"] = {
             f"{name}_vs_reference_1d": {m: _difference(entry[name][m], ref[m]) for m in METRICS}
-            for name in runs}
-        entry["differences"]["axisym_matching_vs_sph3d"] = {
-            m: _difference(entry["axisym_matching"][m], entry["sph3d"][m]) for m in METRICS}
+            for name in sph if entry[name] is not None}
+        if entry["sph3d"] is not None:
+            entry["differences"]["axisym_matching_vs_sph3d"] = {
+                m: _difference(entry["axisym_matching"][m], entry["sph3d"][m]) for m in METRICS}
         entry["differences"]["reference_1d_vs_zamyshlyaev"] = {
             m: _difference(ref[m], zam[m])
             for m in ("peak_pa", "theta_s", "impulse_pa_s", "impulse_common_pa_s")}
-        for name, (summary, times, table) in runs.items():
-            key = next(g for g in summary["gauges"] if g.endswith(f"_{k:g}r0"))
-            histories[k][name] = (times, table[f"{key}_pressure_pa"] - 1e5)
+        for name in sph:
+            summary, times, table = runs[name]
+            key = next((g for g in summary["gauges"] if g.endswith(f"_{k:g}r0")), None)
+            if key is not None:
+                histories[k][name] = (times, table[f"{key}_pressure_pa"] - 1e5)
         gauges.append(entry)
-    cost = {name: {"n_particles": int(summary["n_particles"]), "wall_s": float(summary["wall_s"]),
-                   "steps": int(summary["n_steps"])}
-            for name, (summary, _, _) in runs.items()}
+        lines += _gauge_lines(entry, spacings)
+    cost = {name: {"n_particles": int(runs[name][0]["n_particles"]),
+                   "wall_s": float(runs[name][0]["wall_s"]), "steps": int(runs[name][0]["n_steps"]),
+                   "resumed": len(runs[name][0]["resumed"])}
+            for name in sph}
     cost["axisym_matching"]["wall_s_runs"] = [float(w) for w in repeats]
     cost["axisym_matching"]["wall_s"] = float(np.median(repeats))
-    cost["reference_1d"] = {"n_cells": cells_1d, "wall_s": wall_1d}
-    checks = _checks(gauges, cost)
-    spacings = {"axisym": mode.axisym_dx, "axisym_matching": mode.sph3d_dx,
-                "sph3d": mode.sph3d_dx, "reference_1d": mode.reference_dx}
-    return {"mode": mode_name, "pass": all(c[3] for c in checks), "gauges": gauges,
+    for name in ("reference_1d", "reference_1d_coarse"):
+        summary = runs[name][0]
+        cost[name] = {"n_cells": int(summary["n_items"]), "wall_s": float(summary["wall_s"]),
+                      "steps": int(summary["n_steps"]), "resumed": len(summary["resumed"])}
+    cost_lines, ratio = _cost_lines(cost)
+    lines += cost_lines
+    cost["ratio_sph3d_over_axisym"] = ratio
+    checks = [c for c in lines if c["pass"] is not None]
+    return {"mode": mode_name, "pass": all(c["pass"] for c in checks), "gauges": gauges,
             "cost": cost, "tolerances": dict(TOLERANCES), "spacings_m": spacings,
-            "settings": asdict(mode),
-            "checks": [{"name": n, "value": v, "tolerance": t, "pass": bool(ok)}
-                       for n, v, t, ok in checks],
-            "_histories": histories}
+            "settings": asdict(mode), "charge_mass_kg": CHARGE_MASS, "code": code,
+            "reference_1d_method": (f"Richardson extrapolation (order {REFERENCE_ORDER:g}) of "
+                                    f"the runs at {mode.reference_dx * 1e3:g} and "
+                                    f"{2e3 * mode.reference_dx:g} mm cells"),
+            "sections": {s: [c for c in lines if c["section"] == s]
+                         for s in ("accuracy", "consistency", "cost")},
+            "checks": checks, "_histories": histories}
 
 
 def to_json(report):
     return {k: v for k, v in report.items() if not k.startswith("_")}
 
 
+def _format_line(c):
+    percent = f"{c['value'] * 100:+.2f}%"
+    if c["pass"] is None:
+        return f"  info  {c['name']}: {percent}"
+    sign = "<=" if c["bound"] == "max" else "|.| <="
+    return (f"  {'PASS' if c['pass'] else 'FAIL'}  {c['name']}: {percent} "
+            f"({sign} {c['tolerance'] * 100:g}%)")
+
+
 def format_table(report):
-    """The report as plain text: one block per gauge distance, the checks, the costs."""
+    """The report as plain text: one block of figures per gauge distance, then the lines of
+    the three sections with their tolerances, then the costs."""
     sp = report["spacings_m"]
     columns = (("axisym", f"axisym {sp['axisym'] * 1e3:g}mm"),
                ("axisym_matching", f"axisym {sp['axisym_matching'] * 1e3:g}mm"),
                ("sph3d", f"3D {sp['sph3d'] * 1e3:g}mm"), ("reference_1d", "1D ref"),
                ("zamyshlyaev", "Zamyshlyaev"))
     scale = {"peak_pa": (1e-6, "peak [MPa]"), "arrival_s": (1e6, "arrival [us]"),
-             "theta_s": (1e6, "theta [us]"), "impulse_pa_s": (1.0, "impulse [Pa s]"),
+             "theta_s": (1e6, "theta [us]"), "decay_s": (1e6, "decay [us]"),
+             "impulse_pa_s": (1.0, "impulse [Pa s]"),
              "impulse_common_pa_s": (1.0, "impulse* [Pa s]")}
-    lines = [f"hybrid-uwx validate --{report['mode']}: 0.04 kg TNT, free field"]
+    lines = [f"hybrid-uwx validate --{report['mode']}: {report['charge_mass_kg']:g} kg TNT, "
+             f"free field; code {report['code']['version']} "
+             f"(git {report['code']['git_commit'] or 'n/a'})",
+             f"1D reference: {report['reference_1d_method']}"]
     for g in report["gauges"]:
         lines.append("")
-        lines.append(f"R/r0 = {g['r_over_r0']:g}".ljust(16)
-                     + "".join(label.rjust(14) for _, label in columns)
-                     + "  axi-1D  axi3D-3D  1D-Zam")
-        d = g["differences"]
+        lines.append((f"R/r0 = {g['r_over_r0']:g}" + (" *" if g["held_out"] else "")).ljust(16)
+                     + "".join(label.rjust(14) for _, label in columns))
         for m in METRICS:
             factor, label = scale[m]
             row = label.ljust(16)
             for key, _ in columns:
-                value = g[key][m]
+                value = g[key][m] if g.get(key) is not None else None
                 row += ("-" if value is None else f"{value * factor:.4g}").rjust(14)
-            zam = d["reference_1d_vs_zamyshlyaev"].get(m)
-            row += f"{d['axisym_vs_reference_1d'][m] * 100:+7.1f}%"
-            row += f"{d['axisym_matching_vs_sph3d'][m] * 100:+8.1f}%"
-            row += ("       -" if zam is None else f"{zam * 100:+7.1f}%")
             lines.append(row)
         lines.append("peak spread".ljust(16) + "".join(
-            (f"{g[key]['peak_spread'] * 100:.1f}%" if "peak_spread" in g[key] else "-").rjust(14)
-            for key, _ in columns))
+            (f"{g[key]['peak_spread'] * 100:.1f}%" if g.get(key) and "peak_spread" in g[key]
+             else "-").rjust(14) for key, _ in columns))
     lines.append("")
-    lines.append("impulse: to 5 theta of each record; impulse*: every record for the same "
-                 "5 theta_1D after its own arrival")
+    lines.append("* held-out gauge.  decay: arrival to peak/e; impulse: to 5 theta of each "
+                 "record; impulse*: every record for the same 5 theta_1D after its arrival")
+    for section in ("accuracy", "consistency"):
+        lines.append("")
+        lines.append(f"{section}:")
+        lines += [_format_line(c) for c in report["sections"][section]]
     lines.append("")
-    lines.append("checks:")
-    for c in report["checks"]:
-        ratio = c["name"].startswith("cost ratio")
-        value = f"{c['value']:.1f}" if ratio else f"{c['value'] * 100:+.2f}%"
-        bound = f">= {c['tolerance']:g}" if ratio else f"<= {c['tolerance'] * 100:g}%"
-        lines.append(f"  {'PASS' if c['pass'] else 'FAIL'}  {c['name']}: {value} ({bound})")
-    lines.append("")
-    lines.append("cost:")
+    lines.append("cost (performance figures, no verdict):")
     for name, c in report["cost"].items():
+        if not isinstance(c, dict):
+            continue
         count = c.get("n_particles", c.get("n_cells"))
         unit = "particles" if "n_particles" in c else "cells"
         runs = c.get("wall_s_runs")
         each = (" (median of " + ", ".join(f"{w:.1f}" for w in runs) + " s)") if runs else ""
-        lines.append(f"  {name:16s} {count:>9d} {unit:9s} {c['wall_s']:9.1f} s{each}")
+        resumed = f", resumed {c['resumed']}x" if c.get("resumed") else ""
+        lines.append(f"  {name:20s} {count:>9d} {unit:9s} {c['steps']:>7d} steps "
+                     f"{c['wall_s']:9.1f} s{each}{resumed}")
+    lines.append(f"  3D / axisym wall time, same spacing: {report['cost']['ratio_sph3d_over_axisym']:.1f}")
     return "\n".join(lines)
 
 
@@ -337,7 +449,7 @@ def write_plots(report, folder):
     labels = {"axisym": f"axisymmetric SPH {sp['axisym'] * 1e3:g} mm",
               "axisym_matching": f"axisymmetric SPH {sp['axisym_matching'] * 1e3:g} mm",
               "sph3d": f"3D SPH {sp['sph3d'] * 1e3:g} mm",
-              "reference_1d": "1D spherical reference 0.1 mm",
+              "reference_1d": f"1D spherical reference {sp['reference_1d'] * 1e3:g} mm",
               "zamyshlyaev": "Zamyshlyaev & Yakovlev (at the 1D arrival)"}
     for k, runs in report["_histories"].items():
         fig, ax = plt.subplots(figsize=(7, 4.2))

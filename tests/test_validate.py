@@ -1,62 +1,142 @@
-"""``hybrid-uwx validate`` on a tiny mode: the report's shape, its exit code, and the
-independent references it carries (1D reference against Zamyshlyaev)."""
+"""``hybrid-uwx validate`` on a tiny mode (the coarsest spacing the cases accept, to the
+9 r0 arrival): its three sections and verdicts, its figures against bounds that do not come
+from the code under test, its resume after an interrupt, and its reuse keyed on the code."""
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from hybrid_uwx import cli, validate
+from hybrid_uwx.driver import run
 from hybrid_uwx.io.case import load_case
 from hybrid_uwx.io.gauges import read_gauges
 from hybrid_uwx.io.shock_metrics import shock_metrics
+from hybrid_uwx.reference.empirical import charge_radius
+
+TINY = dict(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, axisym_size=0.46, t_end=8.5e-5,
+            axisym_t_end=8.5e-5, reference_dx=4e-4)
+C0 = 1480.0          # m/s, sound speed of the ambient water
+SHOCK_SPEED = 1700.0  # m/s, U_s near 7 r0 (the Hugoniot at ~200 MPa)
+ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_validate_reports_every_gauge_and_exits_by_its_checks(tmp_path, monkeypatch, capsys):
-    # coarsest spacings the cases accept (dx = r0 / 2, which needs a larger ball), to the
-    # 9 r0 arrival
-    tiny = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, axisym_size=0.46,
-                         t_end=8.5e-5, reference_dx=4e-4)
-    monkeypatch.setitem(validate.MODES, "quick", tiny)
-    report_file = tmp_path / "report.json"
-    code = cli.main(["validate", "--quick", "--out", str(tmp_path / "runs"), "--json",
-                     str(report_file), "--plots", str(tmp_path / "plots"), "--quiet"])
-    text = capsys.readouterr().out
-    report = json.loads(report_file.read_text())
+@pytest.fixture(scope="module")
+def tiny_report(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("validate")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setitem(validate.MODES, "quick", validate.Mode(**TINY))
+        report_file = folder / "report.json"
+        code = cli.main(["validate", "--quick", "--out", str(folder / "runs"), "--json",
+                         str(report_file), "--plots", str(folder / "plots"), "--quiet"])
+    return code, json.loads(report_file.read_text()), folder
+
+
+def test_sections_verdicts_and_exit_code(tiny_report):
+    code, report, folder = tiny_report
+    assert set(report["sections"]) == {"accuracy", "consistency", "cost"}
+    checked = [c for s in ("accuracy", "consistency") for c in report["sections"][s]
+               if c["pass"] is not None]
+    key = lambda c: c["name"]  # noqa: E731
+    assert sorted(report["checks"], key=key) == sorted(checked, key=key)
+    assert all(c["pass"] is None for c in report["sections"]["cost"])
+    for c in checked:  # each verdict is its printed tolerance applied to its value
+        inside = c["value"] <= c["tolerance"] if c["bound"] == "max" else abs(c["value"]) <= c["tolerance"]
+        assert c["pass"] == bool(inside), c
+    assert report["pass"] == all(c["pass"] for c in checked)
     assert code == (0 if report["pass"] else 1)
-    assert text.splitlines()[-1].endswith("checks passed") == report["pass"]
-    assert [g["r_over_r0"] for g in report["gauges"]] == [7.0, 9.0]
+    # at r0/2 the SPH fronts are far too smeared for the 5 % peak bound: the verdict says so
+    failed = {c["name"] for c in checked if not c["pass"]}
+    assert "7 r0: axisym 9 mm peak vs 1D reference" in failed and code == 1
+    assert report["code"] == validate.code_key()
+    assert sorted(p.name for p in (folder / "plots").iterdir()) == ["validate_7r0.png",
+                                                                   "validate_9r0.png"]
+
+
+def test_reference_figures_against_independent_bounds(tiny_report):
+    """The 1D reference against Zamyshlyaev (10 %, the law's own scatter) and the acoustic
+    bound; SPH arrivals within the half width of a front smeared over ~2.5 h; SPH peaks
+    below the 1D reference (a smeared front cannot exceed it by more than its ringing)."""
+    _, report, _ = tiny_report
+    r0 = charge_radius(0.04)
+    h = TINY["sph3d_dx"]
     for g in report["gauges"]:
-        for source in ("axisym", "sph3d", "reference_1d", "zamyshlyaev"):
-            assert np.isfinite(g[source]["peak_pa"]) and g[source]["peak_pa"] > 0
-        # the 1D reference against the empirical law (independent of the SPH code)
-        assert abs(g["reference_1d"]["peak_pa"] / g["zamyshlyaev"]["peak_pa"] - 1) < 0.10
-    for name in ("axisym", "sph3d", "reference_1d"):
-        assert report["cost"][name]["wall_s"] > 0
-    assert report["cost"]["sph3d"]["n_particles"] > report["cost"]["axisym_matching"]["n_particles"]
-    # the short like-for-like run is timed as the median of repeated runs, which give the
-    # same records byte for byte (same inputs, same thread count)
+        k, ref = g["r_over_r0"], g["reference_1d"]
+        assert abs(ref["peak_pa"] / g["zamyshlyaev"]["peak_pa"] - 1) < 0.10
+        assert ref["arrival_s"] < (k - 1) * r0 / C0
+        for run_name in ("axisym", "sph3d"):
+            sph = g[run_name]
+            assert abs(sph["arrival_s"] - ref["arrival_s"]) < 1.25 * h / SHOCK_SPEED
+            assert 0.3 * ref["peak_pa"] < sph["peak_pa"] < ref["peak_pa"]
+        # the extrapolated reference lies beyond its finer run, by at most their difference
+        finer = ref["finest_run"]["peak_pa"]
+        assert 0 <= ref["peak_pa"] - finer <= abs(ref["halving_change"]["peak_pa"]) * finer * 1.01
+
+
+def test_figures_are_the_direction_means_of_the_records(tiny_report):
+    _, report, folder = tiny_report
+    times, table = read_gauges(folder / "runs" / "axisym" / "gauges.csv")
+    g = report["gauges"][0]
+    peaks = [shock_metrics(times, table[f"{d}_7r0_pressure_pa"])["peak_pa"] for d in "zrd"]
+    assert g["axisym"]["peak_pa"] == pytest.approx(np.mean(peaks), rel=1e-12)
+    window = g["common_window_s"]
+    assert window == pytest.approx(5.0 * g["reference_1d"]["theta_s"])
+    common = [shock_metrics(times, table[f"{d}_7r0_pressure_pa"], window_s=window)["impulse_pa_s"]
+              for d in "zrd"]
+    assert g["axisym"]["impulse_common_pa_s"] == pytest.approx(np.mean(common), rel=1e-12)
     matching = report["cost"]["axisym_matching"]
     assert len(matching["wall_s_runs"]) == validate.TIMING_REPEATS >= 3
     assert matching["wall_s"] == pytest.approx(float(np.median(matching["wall_s_runs"])))
-    first = (tmp_path / "runs" / "axisym_matching" / "gauges.csv").read_bytes()
-    for k in range(1, validate.TIMING_REPEATS):
-        again = tmp_path / "runs" / f"axisym_matching_timing{k}" / "gauges.csv"
-        assert again.read_bytes() == first
-    assert all(c["pass"] == (abs(c["value"]) <= c["tolerance"]) for c in report["checks"]
-               if not c["name"].startswith("cost") and "spread" not in c["name"])
-    # the axisymmetric entry is the mean over its gauge directions, as recorded on disk
-    times, table = read_gauges(tmp_path / "runs" / "axisym" / "gauges.csv")
-    peaks = [shock_metrics(times, table[f"{d}_7r0_pressure_pa"])["peak_pa"] for d in "zrd"]
-    assert report["gauges"][0]["axisym"]["peak_pa"] == pytest.approx(np.mean(peaks), rel=1e-9)
-    # the checked impulse: every record for the 1D reference's 5 theta after its own arrival
-    window = report["gauges"][0]["common_window_s"]
-    assert window == pytest.approx(5.0 * report["gauges"][0]["reference_1d"]["theta_s"])
-    common = [shock_metrics(times, table[f"{d}_7r0_pressure_pa"], window_s=window)["impulse_pa_s"]
-              for d in "zrd"]
-    assert report["gauges"][0]["axisym"]["impulse_common_pa_s"] == pytest.approx(
-        np.mean(common), rel=1e-9)
-    assert sorted(p.name for p in (tmp_path / "plots").iterdir()) == ["validate_7r0.png",
-                                                                     "validate_9r0.png"]
+    assert report["cost"]["sph3d"]["n_particles"] > matching["n_particles"]
+
+
+def test_an_interrupted_validate_resumes_the_3d_run_from_its_checkpoint(tmp_path):
+    """SIGINT while the 3D run steps: exit 130 with a checkpoint in sph3d/checkpoints/;
+    the next validate continues from it and gives the records of an uninterrupted run."""
+    out = tmp_path / "runs"
+    script = (f"import sys; from hybrid_uwx import validate, cli; "
+              f"validate.MODES['quick'] = validate.Mode(**{TINY!r}); "
+              f"sys.exit(cli.main(['validate', '--out', {str(out)!r}, '--quiet']))")
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen([sys.executable, "-c", script], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    first = out / "sph3d" / "checkpoints" / "checkpoint_000000000.h5"
+    deadline = time.monotonic() + 600
+    while not first.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=300) == 130, proc.stderr.read().decode()
+    assert not (out / "sph3d" / "summary.json").exists()
+    assert list((out / "sph3d" / "checkpoints").glob("checkpoint_*.h5"))
+    logs = []
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setitem(validate.MODES, "quick", validate.Mode(**TINY))
+        report = validate.validate("quick", out=out, log=logs.append)
+    assert any(line.startswith("validate: sph3d: resuming from") for line in logs)
+    assert any(line == "validate: axisym: reused (same case, same code)" for line in logs)
+    assert report["cost"]["sph3d"]["resumed"] == 1
+    case = load_case(out / "sph3d" / "case.toml")
+    run(case, out=tmp_path / "uninterrupted", quiet=True)
+    assert ((out / "sph3d" / "gauges.csv").read_bytes()
+            == (tmp_path / "uninterrupted" / "gauges.csv").read_bytes())
+
+
+def test_a_run_made_by_other_code_is_run_again(tmp_path):
+    code = validate.code_key()
+    overrides = ["dx=0.0008", "t_end=2e-5"]
+    logs = []
+    validate._run("ref", "undex-1d", overrides, tmp_path, True, code, logs.append)
+    validate._run("ref", "undex-1d", overrides, tmp_path, True, code, logs.append)
+    assert logs[-1] == "validate: ref: reused (same case, same code)"
+    other = dict(code, source_sha256="0" * 64)
+    validate._run("ref", "undex-1d", overrides, tmp_path, True, other, logs.append)
+    assert logs[-2] == "validate: ref: made by other code; running it again"
+    assert json.loads((tmp_path / "ref" / validate.CODE_FILE).read_text()) == other
 
 
 def test_validate_rejects_an_unwritable_json_path(tmp_path, capsys):
@@ -77,18 +157,3 @@ def test_validate_refuses_a_run_folder_of_another_case(tmp_path, capsys):
     assert code == 2
     assert len(err) == 1 and "--out" in err[0] and str(folder) in err[0]
     assert sorted(p.name for p in folder.iterdir()) == ["case.toml"]
-
-
-def test_validate_runs_the_1d_reference_again_for_other_settings(tmp_path):
-    """The cached 1D reference is reused only for the cell size, end time and gauges it was
-    run for."""
-    short = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, axisym_size=0.46,
-                          t_end=2e-5, reference_dx=4e-4)
-    longer = validate.Mode(axisym_dx=0.009, sph3d_dx=0.009, size=0.46, axisym_size=0.46,
-                           t_end=3e-5, reference_dx=4e-4)
-    t_short, _, wall_short, _ = validate._reference(short, tmp_path)
-    t_again, _, wall_again, _ = validate._reference(short, tmp_path)
-    assert wall_again == wall_short   # read from the cache, not run again
-    np.testing.assert_array_equal(t_again, t_short)
-    t_longer = validate._reference(longer, tmp_path)[0]
-    assert t_short[-1] == pytest.approx(2e-5) and t_longer[-1] == pytest.approx(3e-5)
