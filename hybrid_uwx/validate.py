@@ -160,6 +160,20 @@ def _metrics(times, pressure, window):
     return m
 
 
+def _shells(standoffs):
+    return "gauge_standoffs=" + ",".join(f"{k:g}" for k in standoffs)
+
+
+def reference_plan(mode, standoffs):
+    """The two ``undex-1d`` runs of the reference: (name, case, overrides) at reference_dx
+    and twice it, to the mode's latest end time."""
+    t_end = max(mode.t_end, mode.axisym_t_end)
+    return tuple((name, "undex-1d", [f"dx={dx}", f"t_end={t_end}", _shells(standoffs),
+                                     f"outer_radius={mode.reference_outer_radius}"])
+                 for name, dx in (("reference_1d", mode.reference_dx),
+                                  ("reference_1d_coarse", 2.0 * mode.reference_dx)))
+
+
 def _directional(run, standoff, window):
     """Mean of each metric over the gauges of one run at ``standoff`` and the spread of
     their peaks; None where the run has no gauge there."""
@@ -290,7 +304,7 @@ def validate(mode_name="quick", out="runs/validate", quiet=True, log=print):
     standoffs = tuple(sorted(STANDOFFS + (HELD_OUT if mode.held_out else ())))
     # the 3D ball and the like-for-like disc hold gauges up to 9 r0
     near = tuple(k for k in standoffs if k <= max(STANDOFFS))
-    shells = lambda ks: "gauge_standoffs=" + ",".join(f"{k:g}" for k in ks)  # noqa: E731
+    shells = _shells
     plan = (("axisym", "undex-axisym", [f"dx={mode.axisym_dx}", "domain=disc",
                                         f"size={mode.axisym_size}", f"t_end={mode.axisym_t_end}",
                                         shells(standoffs)]),
@@ -299,11 +313,7 @@ def validate(mode_name="quick", out="runs/validate", quiet=True, log=print):
                                                  shells(near)]),
             ("sph3d", "undex-3d", [f"dx={mode.sph3d_dx}", "domain=ball", "octant=true",
                                    f"size={mode.size}", f"t_end={mode.t_end}", shells(near)]))
-    t_reference = max(mode.t_end, mode.axisym_t_end)
-    for name, dx in (("reference_1d", mode.reference_dx),
-                     ("reference_1d_coarse", 2.0 * mode.reference_dx)):
-        plan += ((name, "undex-1d", [f"dx={dx}", f"t_end={t_reference}", shells(standoffs),
-                                     f"outer_radius={mode.reference_outer_radius}"]),)
+    plan += reference_plan(mode, standoffs)
     runs = {}
     for name, case_name, overrides in plan:
         runs[name] = _run(name, case_name, overrides + [f"charge_mass={CHARGE_MASS}"], out,

@@ -78,8 +78,10 @@ def test_dambreak_surge_front_converges(fronts):
     assert np.all(np.diff(Z28) > -0.5 / 28)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 2 criterion not met: the SPH front runs "
-                   "20-30% ahead of the measurements (validation/dambreak/RESULTS.md)")
+@pytest.mark.xfail(strict=True, reason="issue 2 criterion (8 %) not met: the free-slip SPH "
+                   "front runs ahead of the measurements, largest errors 27.7-30.6 % at L/dx = 25 "
+                   "and 26.5-29.4 % at L/dx = 40 against Martin & Moyce (1.125 and 2.25 in) and "
+                   "Koshizuka & Oka (validation/dambreak/RESULTS.md)")
 def test_dambreak_surge_front_within_8_percent_of_the_measurements(fronts):
     T28, Z28 = fronts[28]
     worst = {name: np.max(np.abs(err)) for name, (_, err) in front_errors(T28, Z28).items()}

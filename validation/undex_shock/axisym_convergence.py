@@ -21,8 +21,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from hybrid_uwx.io.shock_metrics import shock_metrics  # noqa: E402
-from hybrid_uwx.validate import MODES, STANDOFFS, _directional, _reference, _sph_run  # noqa: E402
+from hybrid_uwx.validate import (CHARGE_MASS, MODES, STANDOFFS, _directional,  # noqa: E402
+                                 _reference_metrics, _run, code_key, reference_plan)
 
 HERE = pathlib.Path(__file__).resolve().parent
 QUANTITIES = (("peak_pa", "peak"), ("arrival_s", "arrival"), ("impulse_pa_s", "impulse"),
@@ -32,21 +32,26 @@ QUANTITIES = (("peak_pa", "peak"), ("arrival_s", "arrival"), ("impulse_pa_s", "i
 def study(dxs, runs, alpha=None, beta=None):
     mode = MODES["full"]
     extra = [] if alpha is None else [f"alpha={alpha}", f"beta={beta}"]
-    t1, p1, _, _ = _reference(mode, runs)
-    reference = {k: shock_metrics(t1, p1[i]) for i, k in enumerate(STANDOFFS)}
+    code = code_key()
+    fine, coarse = (_run(name, case, overrides + [f"charge_mass={CHARGE_MASS}"], runs, True, code,
+                         print) for name, case, overrides in reference_plan(mode, STANDOFFS))
+    t1 = fine[1]
+    p1 = [fine[2][f"r_{k:g}r0_pressure_pa"] for k in STANDOFFS]
+    # the reference figures validate uses: extrapolated from dx and 2 dx
+    reference = {k: _reference_metrics(fine, coarse, k)[0] for k in STANDOFFS}
     rows = []
     for dx in dxs:
         overrides = [f"dx={dx}", "domain=disc", f"t_end={mode.t_end}", f"size={mode.axisym_size}",
                      "gauge_standoffs=7,9"] + extra
-        summary, times, table = _sph_run(f"dx{dx * 1e3:g}mm", "undex-axisym", overrides, runs,
-                                         quiet=True)
+        summary, times, table = _run(f"dx{dx * 1e3:g}mm", "undex-axisym", overrides, runs,
+                                     True, code, print)
         row = {"dx": dx, "particles": summary["n_particles"], "steps": summary["n_steps"],
                "wall_s": summary["wall_s"], "times": times, "table": table,
                "energy": summary["conservation"]["energy_rel_error"], "gauges": {}}
         for k in STANDOFFS:
             # impulse*: every record for 5 theta of the reference after its own arrival,
             # against the reference's impulse over the same window (as in validate)
-            d = _directional(summary, times, table, k, 5.0 * reference[k]["theta_s"])
+            d = _directional((summary, times, table), k, 5.0 * reference[k]["theta_s"])
             d["errors"] = {m: d[m] / reference[k][m.replace("_common", "")] - 1.0
                            for m, _ in QUANTITIES}
             row["gauges"][k] = d
