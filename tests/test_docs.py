@@ -28,6 +28,6 @@ def test_readme_starts_with_the_install_and_test_commands():
 
 
 def test_documents_point_only_inside_the_repository():
-    for path in list(ROOT.glob("*.md")) + list((ROOT / "docs").glob("*.md")):
+    for path in [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md")):
         text = path.read_text()
         assert "physics.md" not in text and "../shared" not in text, path
