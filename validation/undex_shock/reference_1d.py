@@ -2,7 +2,7 @@
 
 Runs ``hybrid_uwx.reference.spherical1d.run_reference`` at several cell sizes to t = 190 us
 with gauges at R/r0 = 7 and 9, compares with Zamyshlyaev & Yakovlev, Cole and the arrival
-bounds of physics.md 1.3, and writes ``reference_1d.png`` and ``REFERENCE_1D.md`` beside this
+bounds of docs/theory.md (figures for the 0.04 kg charge), and writes ``reference_1d.png`` and ``REFERENCE_1D.md`` beside this
 file.  Run it with ``python validation/undex_shock/reference_1d.py`` (about 10 min on 2
 cores) or as the slow test ``python -m pytest -m slow validation/undex_shock/reference_1d.py``.
 """
@@ -32,8 +32,8 @@ CELL_SIZES = (4e-4, 2e-4, 1e-4, 5e-5)  # m
 T_END = 190e-6  # s, so that arrival + 5 theta fits at 9 r0; reflection-free to ~250 us
 OUTER_RADIUS = 0.30  # m, rigid: its echo is back at 7 r0 after ~280 us
 C0 = 1480.0
-DETONATION_TRANSIT = 2.6e-6  # r0/D, physics.md 1.3 (absent from a constant-volume burn)
-HUGONIOT_ARRIVAL = {7.0: (56e-6, 57e-6), 9.0: (77e-6, 78e-6)}  # physics.md 1.3 estimate
+DETONATION_TRANSIT = 2.6e-6  # r0/D, docs/theory.md (figures for the 0.04 kg charge) (absent from a constant-volume burn)
+HUGONIOT_ARRIVAL = {7.0: (56e-6, 57e-6), 9.0: (77e-6, 78e-6)}  # docs/theory.md (figures for the 0.04 kg charge) estimate
 
 
 def resolution_study(cell_sizes=CELL_SIZES):
@@ -183,7 +183,7 @@ def write_report(study, rows, path):
     lines.append(f"| Hugoniot estimate [us] | {near['hugoniot_estimate'][0] * 1e6:.0f}-"
                  f"{near['hugoniot_estimate'][1] * 1e6:.0f} | "
                  f"{far['hugoniot_estimate'][0] * 1e6:.0f}-"
-                 f"{far['hugoniot_estimate'][1] * 1e6:.0f} | physics.md 1.3 (an estimate) |")
+                 f"{far['hugoniot_estimate'][1] * 1e6:.0f} | docs/theory.md (figures for the 0.04 kg charge) (an estimate) |")
     row("impulse to 5 theta [Pa s]", "impulse", 1, ".0f", "for information")
     row("energy flux density [J/m^2]", "energy_flux", 1, ".0f", "for information")
     lines.append(f"| record covers arrival + 5 theta | {near['window_complete']} | "
@@ -198,13 +198,13 @@ def write_report(study, rows, path):
         "",
         "* The constant-volume burn has no detonation transit (r0/D = 2.6 us): the arrival of a",
         "  centrally initiated charge would be ~2.6 us later.  The 1D arrival precedes the",
-        "  Hugoniot estimate of physics.md 1.3, which extrapolates the near-field law",
+        "  Hugoniot estimate of docs/theory.md (figures for the 0.04 kg charge), which extrapolates the near-field law",
         "  (valid from 6 r0) down to the charge surface where the real shock is stronger; the",
         "  7 -> 9 r0 transit time agrees with that estimate's 20-22 us.",
         "* The small compression at ~71 us behind the main shock (at both gauges) is the",
         "  secondary shock of the products (their inner rarefaction reflected at the centre),",
         "  not the outer wall, whose echo reaches the gauges after ~250 us.",
-        "* theta comes out shorter than the Zamyshlyaev form, as physics.md 1.1 anticipates",
+        "* theta comes out shorter than the Zamyshlyaev form, as the spread of its forms in docs/theory.md anticipates",
         "  (that form is uncertain, other attributions give 18-27 us).",
         "",
         "![gauge records](reference_1d.png)",
