@@ -33,11 +33,18 @@ CASES = [("undex-1d", 0.1, [], ROUND_OFF), ("undex-axisym", 0.5, [], ROUND_OFF),
          ("undex-far-fv", 0.25, [], 1e-3), ("undex-3d", 0.5, ["domain=ball"], ROUND_OFF)]
 
 
+_RUNS = {}
+
+
 def _run(tmp_path, name, charge_mass, cells_per_r0, extra):
-    r0 = float(charge_radius(charge_mass))
-    case = load_case(name, [f"charge_mass={charge_mass}", f"dx={cells_per_r0 * r0}",
-                            f"t_end={T_END_R0C * r0 / C0}"] + extra)
-    return run(case, out=tmp_path / f"{name}-{charge_mass}", quiet=True)["gauges"]
+    """The gauge summary of one run (each run made once per test session)."""
+    key = (name, charge_mass, cells_per_r0, tuple(extra))
+    if key not in _RUNS:
+        r0 = float(charge_radius(charge_mass))
+        case = load_case(name, [f"charge_mass={charge_mass}", f"dx={cells_per_r0 * r0}",
+                                f"t_end={T_END_R0C * r0 / C0}"] + extra)
+        _RUNS[key] = run(case, out=tmp_path / f"{name}-{charge_mass}", quiet=True)["gauges"]
+    return _RUNS[key]
 
 
 def _assert_hopkinson(small, large, bound=ROUND_OFF):
@@ -60,3 +67,18 @@ def test_3d_cube_scales_with_the_charge(tmp_path):
     """The undex-3d default domain (the cube), charge_mass and dx alone changed."""
     _assert_hopkinson(_run(tmp_path, "undex-3d", SMALL, 0.5, []),
                       _run(tmp_path, "undex-3d", LARGE, 0.5, []))
+
+
+def test_sph_stands_against_the_1d_reference_as_at_0_04_kg(tmp_path):
+    """The axisymmetric run's 7 and 9 r0 peaks and arrivals differ from the 1D reference's
+    at 0.5 kg by what they differ at 0.04 kg, so the 0.04 kg tolerances hold or fail alike."""
+    def differences(charge_mass):
+        sph = _run(tmp_path, "undex-axisym", charge_mass, 0.5, [])
+        ref = _run(tmp_path, "undex-1d", charge_mass, 0.1, [])
+        return {(d, k): (sph[f"{d}_{k}r0"]["peak_pa"] / ref[f"r_{k}r0"]["peak_pa"] - 1,
+                         sph[f"{d}_{k}r0"]["arrival_s"] / ref[f"r_{k}r0"]["arrival_s"] - 1)
+                for d in "zrd" for k in (7, 9)}
+    small, large = differences(SMALL), differences(LARGE)
+    for key, (peak, arrival) in small.items():
+        assert large[key][0] == pytest.approx(peak, abs=ROUND_OFF), key
+        assert large[key][1] == pytest.approx(arrival, abs=ROUND_OFF), key
