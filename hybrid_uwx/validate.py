@@ -15,7 +15,8 @@ Runs, each through the driver into ``out/<name>``:
 * Zamyshlyaev & Yakovlev (1967): peak and decay constant, impulse of their history.
 
 A run folder is reused only when it holds a finished run of the same case made by the same
-code (``code_key``: package version, git commit and a hash of the package's source files);
+code (``code_key``: the package version and a hash of the package's source files; the git
+commit is recorded beside them);
 an interrupted one of the same code resumes from ``checkpoints/``; one of other code is run
 again.  A folder holding another case is refused (``UserError``).
 
@@ -124,6 +125,12 @@ def code_key():
 CODE_FILE = "validate_code.json"
 
 
+def _same_code(stored, code):
+    """The package version and source hash decide; the commit is recorded for the reader
+    (a commit that touches only documents changes no figure)."""
+    return all(stored.get(k) == code[k] for k in ("version", "source_sha256"))
+
+
 def _run(name, case_name, overrides, out, quiet, code, log):
     """Reuse, resume or start one run (module docstring); returns (summary, times, table)."""
     folder = Path(out) / name
@@ -133,7 +140,7 @@ def _run(name, case_name, overrides, out, quiet, code, log):
         raise UserError(f"--out: '{folder}' holds a run of a different {case_name} case than "
                         f"this mode needs; remove it or choose another --out")
     key_file = folder / CODE_FILE
-    same_code = key_file.is_file() and json.loads(key_file.read_text()) == code
+    same_code = key_file.is_file() and _same_code(json.loads(key_file.read_text()), code)
     if same_code and (folder / "summary.json").is_file():
         log(f"validate: {name}: reused (same case, same code)")
     elif same_code and checkpoint_paths(folder):
