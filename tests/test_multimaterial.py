@@ -105,11 +105,11 @@ def plane_pulse_run(sponge_width, t_end):
                     mirror_lo=(True, False, False), sponge_width=sponge_width,
                     sponge_strength=10.0)
     solver = SPHSolver(state, mats, cfg)
-    times, record = [0.0], [solver.probe(np.array([[0.75, 0.0, 0.0]]))[0]]
+    times, record = [0.0], [solver.sample(np.array([[0.75, 0.0, 0.0]]))["pressure"][0]]
     while solver.time < t_end:
         solver.advance(solver.stable_dt())
         times.append(solver.time)
-        record.append(solver.probe(np.array([[0.75, 0.0, 0.0]]))[0])
+        record.append(solver.sample(np.array([[0.75, 0.0, 0.0]]))["pressure"][0])
     return np.array(times), np.array(record) - 1.0e5, (0.75 - 0.4) / c0, amplitude, c0
 
 

@@ -1,4 +1,4 @@
-"""The structured compressible FV solver (``hybrid_uwx.solver.Solver`` protocol).
+"""The structured compressible FV solver (``hybrid_uwx.core.protocol.Solver`` protocol).
 
 Euler equations in conservative variables (rho, rho u, E) on any ``StructuredMesh``: MUSCL
 reconstruction of (rho, u, rho e) with a TVD limiter, HLLC (or Rusanov) fluxes through the

@@ -409,7 +409,7 @@ def least_squares_inverses(mesh: FaceMesh):
 
 
 class UnstructuredFVSolver:
-    """Face-based FV solver (module docstring) with the ``hybrid_uwx.solver.Solver`` protocol.
+    """Face-based FV solver (module docstring) with the ``hybrid_uwx.core.protocol.Solver`` protocol.
 
     Parameters
     ----------
