@@ -1,6 +1,7 @@
-"""The 1D reference takes the same steps whichever way it is run: ``run_reference`` (one
-compiled loop) and ``SphericalCharge1D.stable_dt``/``advance`` through the driver (the
-``undex-1d`` case) give the same records, bit for bit."""
+"""The 1D reference takes the same steps whichever way it is run: stepped by hand with
+``SphericalCharge1D.stable_dt``/``advance``, by ``run_reference`` (the time loop in
+memory) and through the driver (the ``undex-1d`` case in a run folder), the records are
+the same bit for bit."""
 import numpy as np
 
 from hybrid_uwx.driver import run

@@ -43,6 +43,8 @@ from numba import njit
 from hybrid_uwx.eos.core import NPARAM, pressure, pressure_and_sound_speed, sound_speed
 from hybrid_uwx.eos.materials import (AMBIENT_PRESSURE, ambient_state, tnt_jwl,
                                       tnt_detonation_state, water_mie_gruneisen)
+from hybrid_uwx.core.callbacks import Gauges, Health
+from hybrid_uwx.core.loop import run_to
 from hybrid_uwx.fv import sampling
 from hybrid_uwx.reference.empirical import charge_radius
 
@@ -252,32 +254,6 @@ def next_time_step(dt_estimate, dt, cfl):
     """The step after one of ``dt``: CFL times the signal time of its half-step state, at
     most ``DT_GROWTH`` times ``dt``."""
     return min(cfl * dt_estimate, DT_GROWTH * dt)
-
-
-@njit(cache=True)
-def integrate_with_gauges(radius, velocity, energy, cell_mass, node_mass, material, kinds,
-                          params, quadratic_viscosity, linear_viscosity, outer_boundary,
-                          outer_pressure, cfl, time, t_end, dt, gauge_radii, times_out,
-                          pressures_out):
-    """Step from ``time`` with a first step ``dt`` until t_end or until the output buffers
-    are full, recording the gauge pressures after every step; each later step is
-    ``next_time_step``.  Returns (time, boundary work, records, the next step)."""
-    n_recorded = 0
-    boundary_work = 0.0
-    while time < t_end * (1.0 - 1e-12) and n_recorded < times_out.size:
-        dt = min(dt, t_end - time)
-        work, dt_estimate = advance_lagrangian(radius, velocity, energy, cell_mass, node_mass,
-                                               material, kinds, params, quadratic_viscosity,
-                                               linear_viscosity, outer_boundary,
-                                               outer_pressure, dt)
-        boundary_work += work
-        time += dt
-        dt = next_time_step(dt_estimate, dt, cfl)
-        times_out[n_recorded] = time
-        gauge_pressures(radius, energy, cell_mass, material, kinds, params, gauge_radii,
-                        pressures_out[:, n_recorded])
-        n_recorded += 1
-    return time, boundary_work, n_recorded, dt
 
 
 class SphericalCharge1D:
@@ -511,7 +487,9 @@ class SphericalCharge1D:
 def run_reference(charge_mass=0.04, dx=1.0e-4, t_end=150.0e-6, gauge_radii=(0.1262, 0.1622),
                   outer_radius=0.30, charge_density=1630.0, return_solver=False,
                   **solver_options):
-    """Run ``SphericalCharge1D`` to ``t_end`` and record the gauges after every step.
+    """Run ``SphericalCharge1D`` to ``t_end`` through the time loop (``core.loop.run_to``,
+    no run folder) with the gauges sampled after every step; an unsound state stops it
+    (``RunFailure``).
 
     Returns (times [s] shape (n,), pressures [Pa] shape (n_gauges, n)), absolute EOS
     pressure (subtract 1e5 Pa for the overpressure), starting with t = 0; with
@@ -519,26 +497,11 @@ def run_reference(charge_mass=0.04, dx=1.0e-4, t_end=150.0e-6, gauge_radii=(0.12
     """
     solver = SphericalCharge1D(charge_mass=charge_mass, charge_density=charge_density,
                                cell_size=dx, outer_radius=outer_radius, **solver_options)
-    gauge_radii = np.ascontiguousarray(np.atleast_1d(gauge_radii), dtype=np.float64)
-    times = [np.zeros(1)]
-    records = [solver.probe_radii(gauge_radii)[:, None]]
-    chunk = 20000
-    while solver.time < t_end * (1.0 - 1e-12):
-        times_out = np.empty(chunk)
-        pressures_out = np.empty((gauge_radii.size, chunk))
-        time, work, n_recorded, solver.next_dt = integrate_with_gauges(
-            solver.radius, solver.velocity, solver.energy, solver.cell_mass,
-            solver.node_mass, solver.material, solver.kinds, solver.params,
-            solver.quadratic_viscosity, solver.linear_viscosity, solver.outer_boundary,
-            solver.ambient_pressure, solver.cfl, solver.time, t_end, solver.stable_dt(),
-            gauge_radii, times_out, pressures_out)
-        solver.time = time
-        solver.boundary_work += work
-        solver.step_count += n_recorded
-        times.append(times_out[:n_recorded])
-        records.append(pressures_out[:, :n_recorded])
-        message = solver.health()
-        if message is not None:
-            raise FloatingPointError(f"1D reference unsound at t = {solver.time}: {message}")
-    result = (np.concatenate(times), np.concatenate(records, axis=1))
+    radii = np.atleast_1d(np.asarray(gauge_radii, dtype=np.float64))
+    points = np.zeros((radii.size, 3))
+    points[:, 0] = radii
+    gauges = Gauges(points, [f"r{k}" for k in range(radii.size)])
+    run_to(solver, t_end, [Health(), gauges])
+    times, pressures = gauges.record.arrays()
+    result = (times, np.ascontiguousarray(pressures.T))
     return result + (solver,) if return_solver else result
