@@ -166,10 +166,6 @@ class Gauges(Callback):
         self._next = 1
         self._previous = None  # (time, values) of the last sample
 
-    @property
-    def sink(self):
-        return self.record
-
     def _values(self, solver):
         if not self.points.shape[0]:
             return np.zeros(0)

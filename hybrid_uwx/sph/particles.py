@@ -142,13 +142,6 @@ class ParticleSet:
         self.next_id += k
         return ids
 
-    def copy(self):
-        out = ParticleSet({k: a.copy() for k, a in self._arrays.items()}, self.id.copy(),
-                          self.next_id, np.random.default_rng())
-        out.rng.bit_generator.state = self.rng.bit_generator.state
-        out._fill.update(self._fill)
-        return out
-
     @staticmethod
     def concatenate(sets):
         """One set holding the particles of ``sets`` one after the other (ids 0 .. n-1);
