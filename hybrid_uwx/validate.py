@@ -104,7 +104,10 @@ TOLERANCES = {
     "axisym_vs_sph3d_peak": 0.05,
     "axisym_vs_sph3d_arrival": 0.02,
     "axisym_direction_spread_peak": 0.02,
-    "sph3d_direction_spread_peak": 0.02,
+    # the 3D scheme's acceptance of its four-gauge spread (SPH_CONVERGENCE.md): the x, y, z
+    # gauges are equal by the lattice's symmetry, the diagonal reads the lattice's other
+    # orientation
+    "sph3d_direction_spread_peak": 0.03,
     "reference_vs_zamyshlyaev_peak": 0.10,
     "cost_ratio_sph3d_over_axisym_min": 50.0,
 }
