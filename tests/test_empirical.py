@@ -1,4 +1,4 @@
-"""Empirical UNDEX laws against physics.md table 1.3 and Cole's imperial constants."""
+"""Empirical UNDEX laws against docs/theory.md and Cole's imperial constants."""
 import numpy as np
 import pytest
 
@@ -10,7 +10,7 @@ from hybrid_uwx.reference.empirical import (EmpiricalRangeWarning, charge_radius
                                             cole_impulse, cole_energy_flux_density)
 
 CHARGE_MASS = 0.04  # kg, test case 1
-# physics.md table 1.3 (derived there), quoted to 4 digits: R/r0 -> values
+# docs/theory.md (derived there), quoted to 4 digits: R/r0 -> values
 TABLE_1_3 = {
     7: dict(standoff=0.1262, x=2.710, zam_peak=196.8e6, cole_peak=161.7e6,
             zam_theta=26.9e-6, cole_theta=25.4e-6),
@@ -47,7 +47,7 @@ def test_peak_and_theta_match_table_1_3(relative_standoff):
 
 
 def test_zamyshlyaev_branches_meet_at_twelve_charge_radii():
-    """physics.md 1.1 check: 87.7 MPa (near law) vs 87.9 MPa (far law) at R/r0 = 12."""
+    """docs/theory.md check: 87.7 MPa (near law) vs 87.9 MPa (far law) at R/r0 = 12."""
     r0 = charge_radius(CHARGE_MASS)
     below = zamyshlyaev_peak_pressure(CHARGE_MASS, 12.0 * r0 * (1 - 1e-12), strict=True)
     above = zamyshlyaev_peak_pressure(CHARGE_MASS, 12.0 * r0 * (1 + 1e-12), strict=True)
@@ -67,7 +67,7 @@ def test_validity_ranges_raise_when_strict_and_warn_otherwise():
         zamyshlyaev_peak_pressure(CHARGE_MASS, 3.0 * r0)
 
 
-# Cole (1948) imperial constants (lb, ft, psi, ms), physics.md 1.2
+# Cole (1948) imperial constants (lb, ft, psi, ms), docs/theory.md
 LB = 0.45359237  # kg
 FT = 0.3048  # m
 PSI = 6894.757  # Pa

@@ -60,7 +60,7 @@ def test_jwl_constant_volume_detonation_pressure_is_8_38_gpa():
     kind, params = tnt_jwl()
     rho, e = tnt_detonation_state(params)
     assert (rho, e) == (1630.0, pytest.approx(4.294e6, rel=1e-3))
-    # physics.md 2.1 (derived): p(V = 1, E0 = 7e9 J/m^3) = 8.38 GPa, quoted to 3 digits
+    # docs/theory.md: p(V = 1, E0 = 7e9 J/m^3) = 8.38 GPa, quoted to 3 digits
     assert pressure(kind, params, rho, e) == pytest.approx(8.38e9, abs=0.006e9)
 
 

@@ -73,7 +73,7 @@ def test_pressure_balanced_products_and_water_stay_at_rest():
 
 
 def test_peak_and_theta_against_zamyshlyaev_at_coarse_resolution(coarse_runs):
-    """Peak within the 10 % of physics.md 6 (the law itself is [R]), theta within 35 %."""
+    """Peak within the 10 % of docs/theory.md (the law itself is [R]), theta within 35 %."""
     for k, relative_standoff in enumerate((7, 9)):
         peak_law = zamyshlyaev_peak_pressure(CHARGE_MASS, GAUGES[k], strict=True)
         theta_law = zamyshlyaev_time_constant(CHARGE_MASS, GAUGES[k], strict=True)
@@ -87,7 +87,7 @@ def test_smeared_peak_differs_by_less_than_the_front_width_effect(coarse_runs):
     falls by ~ 4 dx / (U_s theta) of the peak, which bounds the resolution change."""
     for k in range(GAUGES.size):
         coarse, fine = coarse_runs[4e-4][k], coarse_runs[2e-4][k]
-        speed = 1700.0  # U_s at the gauges (physics.md 1.3)
+        speed = 1700.0  # U_s at the gauges (docs/theory.md)
         bound = 4.0 * 4e-4 / (speed * fine["theta_s"])
         assert abs(coarse["peak_pa"] - fine["peak_pa"]) <= bound * fine["peak_pa"]
 
@@ -104,7 +104,7 @@ def test_peak_converges_with_resolution():
 
 
 def mie_gruneisen_shock_speed(overpressure):
-    """U_s of the water Hugoniot Us = C + S1 up + S2 up^2/Us + S3 up^3/Us^2 (physics.md 2.2
+    """U_s of the water Hugoniot Us = C + S1 up + S2 up^2/Us + S3 up^3/Us^2 (docs/theory.md
     set) at the given shock overpressure p = rho0 Us up, by fixed-point iteration."""
     shock_speed = C0
     for _ in range(200):
@@ -127,7 +127,7 @@ def test_shock_speed_between_gauges_lies_on_the_hugoniot(coarse_runs):
 def test_arrival_times_against_physics_bounds(coarse_runs):
     """Faster than sound (acoustic bound (R - r0)/c0; constant-volume burn has no
     detonation transit), and the 7 -> 9 r0 transit of the Hugoniot estimate of
-    physics.md 1.3 (56-57 us to 77-78 us: 20-22 us)."""
+    docs/theory.md (56-57 us to 77-78 us: 20-22 us)."""
     near, far = coarse_runs[2e-4]
     for metrics, radius in ((near, GAUGES[0]), (far, GAUGES[1])):
         assert metrics["arrival_s"] < (radius - R0) / C0

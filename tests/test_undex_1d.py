@@ -13,7 +13,7 @@ from hybrid_uwx.reference.empirical import (EmpiricalRangeWarning, charge_radius
                                             zamyshlyaev_peak_pressure)
 
 C0 = 1480.0
-DETONATION_TRANSIT = 2.6e-6  # r0/D (physics.md 1.3), an upper allowance
+DETONATION_TRANSIT = 2.6e-6  # r0/D (docs/theory.md), an upper allowance
 
 
 def run_case(tmp_path, charge_mass, dx, t_end, outer_radius=0.3):

@@ -12,7 +12,7 @@ Bounds and where they come from:
 * energy: conserved by the pair sums, so the drift is the time-integration error; the
   issue's 1 % of the explosive energy (until the shock reaches the sponge);
 * arrival (half-peak crossing): within the time the shock needs to cross one kernel
-  support, 2h/U_s, U_s ~ 1.7 km/s at 7 r0 (physics.md 1.3), i.e. the resolution limit;
+  support, 2h/U_s, U_s ~ 1.7 km/s at 7 r0 (docs/theory.md), i.e. the resolution limit;
 * the x, y, z gauges are equivalent under the lattice's symmetry (equal to round-off), and
   the diagonal gauge within the issue's 3 % (sphericity);
 * peak: the issue's 20 % at 4 mm and 15 % at 3 mm are one linear law, 5 % per mm of dx,
@@ -33,7 +33,7 @@ from hybrid_uwx.reference.spherical1d import run_reference
 
 DX = 0.005
 H_OVER_DX = load_case("undex-3d")["h_over_dx"]
-SHOCK_SPEED = 1700.0  # m/s near 7 r0 (physics.md 1.3)
+SHOCK_SPEED = 1700.0  # m/s near 7 r0 (docs/theory.md)
 CHARGE_MASS = 0.04
 EXPLOSIVE_ENERGY_OCTANT = 0.125 * CHARGE_MASS * 7.0e9 / 1630.0  # J
 

@@ -1,6 +1,6 @@
 """Dam break: a column of width L and height 2L collapses in a tank 4L long and 3L high
 (open top).  Reference data: surge-front position x/L against t sqrt(2g/L) of Martin &
-Moyce (1952) and Koshizuka & Oka (1996), in shared/reference/data."""
+Moyce (1952) and Koshizuka & Oka (1996), in hybrid_uwx/reference/data."""
 import numpy as np
 
 from ..errors import UserError

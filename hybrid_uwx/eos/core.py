@@ -15,14 +15,14 @@ Parameter layouts (slot: meaning):
   (Harlow & Amsden 1971; water gamma 4.4, p_inf 6e8 Pa in Saurel & Abgrall 1999).
 * IDEAL_GAS (2): 0 gamma.  p = (gamma - 1) rho e.
 * MIE_GRUNEISEN (3): 0 rho0, 1 C, 2 S1, 3 S2, 4 S3, 5 gamma0, 6 a.  Us-up shock-Hugoniot
-  form (LS-DYNA *EOS_GRUNEISEN; physics.md 2.2), mu = rho/rho0 - 1, E = rho0 e:
+  form (LS-DYNA *EOS_GRUNEISEN; docs/theory.md), mu = rho/rho0 - 1, E = rho0 e:
   mu > 0:  p = rho0 C^2 mu [1 + (1 - gamma0/2) mu - (a/2) mu^2] / D^2 + (gamma0 + a mu) E,
            D = 1 - (S1 - 1) mu - S2 mu^2/(mu + 1) - S3 mu^3/(mu + 1)^2;
   mu <= 0: p = rho0 C^2 mu + (gamma0 + a mu) E.
 * JWL (4): 0 rho0, 1 A, 2 B, 3 R1, 4 R2, 5 omega, 6 e0 (detonation energy per mass of the
   unreacted explosive, J/kg; read by initialisation only, not by the pressure).
   p = A(1 - omega eta/R1) exp(-R1/eta) + B(1 - omega eta/R2) exp(-R2/eta) + omega rho e,
-  eta = rho/rho0 (Lee, Hornig & Kury 1968; Dobratz & Crawford 1985; physics.md 2.1).
+  eta = rho/rho0 (Lee, Hornig & Kury 1968; Dobratz & Crawford 1985; docs/theory.md).
 
 Sound speed is the isentropic derivative c^2 = dp/drho|_e + (p/rho^2) dp/de|_rho, written
 analytically.  It is evaluated with the *unclipped* pressure (the thermodynamic state), and
@@ -328,7 +328,7 @@ def mie_gruneisen_params(rho0=1000.0, c_bulk=1480.0, s1=2.56, s2=-1.986, s3=0.22
                          gamma0=0.4934, a=1.3937, p_min=NO_CUTOFF):
     """Parameter vector of a Mie-Gruneisen (Us-up Hugoniot) material.
 
-    Defaults: the common UNDEX water set of physics.md 2.2 (rho0 1000 kg/m^3, C 1480 m/s,
+    Defaults: the common UNDEX water set of docs/theory.md (rho0 1000 kg/m^3, C 1480 m/s,
     S1 2.56, S2 -1.986, S3 0.2268, gamma0 0.4934, a 1.3937).
     """
     params = np.zeros(NPARAM)
@@ -341,7 +341,7 @@ def jwl_params(rho0=1630.0, A=3.712e11, B=3.231e9, R1=4.15, R2=0.95, omega=0.30,
                e0=7.0e9 / 1630.0, p_min=NO_CUTOFF):
     """Parameter vector of a JWL detonation-products material.
 
-    Defaults: TNT of Dobratz & Crawford 1985 (LLNL UCRL-52997) as in physics.md 2.1;
+    Defaults: TNT of Dobratz & Crawford 1985 (LLNL UCRL-52997) as in docs/theory.md;
     e0 = E0/rho0 with E0 = 7.0e9 J/m^3, i.e. 4.294e6 J/kg.
     """
     params = np.zeros(NPARAM)

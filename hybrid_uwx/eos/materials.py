@@ -1,7 +1,6 @@
 """Material presets: each returns ``(kind, params)`` for the kernels of ``eos.core``.
 
-Sources are those of physics.md section 2; the status marks there ([C] confirmed, [R]
-recalled) apply.  The ambient state convention of hybrid_uwx is an *absolute* pressure
+Each preset names its source (docs/theory.md collects them).  The ambient state convention of hybrid_uwx is an *absolute* pressure
 ``AMBIENT_PRESSURE`` = 1e5 Pa at the reference density, as UNDEX codes usually take it:
 for Mie-Gruneisen water the state is (rho0, e0) with e0 = p0 / (gamma0 rho0) = 202.7 J/kg.
 """
@@ -18,7 +17,7 @@ AMBIENT_PRESSURE = 1.0e5  # Pa, absolute (atmospheric, depth ~ 0)
 def water_tait(p_min=NO_CUTOFF):
     """Physical Tait water p = B[(rho/rho0)^N - 1] + A with B = 3.31e8 Pa, N = 7.15,
     A = 1e5 Pa, rho0 = 1000 kg/m^3 (FV/GFM UNDEX papers, e.g. Liu, Khoo & Yeo 2003;
-    physics.md 2.3 [R]).  Our layout stores c0 = sqrt(B N / rho0) = 1538 m/s."""
+    docs/theory.md).  Our layout stores c0 = sqrt(B N / rho0) = 1538 m/s."""
     rho0, b, n = 1000.0, 3.31e8, 7.15
     return TAIT, tait_params(rho0=rho0, c0=np.sqrt(b * n / rho0), gamma=n,
                              p_ref=AMBIENT_PRESSURE, p_min=p_min)
@@ -26,7 +25,7 @@ def water_tait(p_min=NO_CUTOFF):
 
 def water_mie_gruneisen(p_min=NO_CUTOFF):
     """Mie-Gruneisen water, the common UNDEX set (LS-DYNA *EOS_GRUNEISEN users, HEU papers;
-    physics.md 2.2 [R]): rho0 1000, C 1480, S1 2.56, S2 -1.986, S3 0.2268, gamma0 0.4934,
+    docs/theory.md): rho0 1000, C 1480, S1 2.56, S2 -1.986, S3 0.2268, gamma0 0.4934,
     a 1.3937.  Use ``ambient_state`` for the energy giving 1e5 Pa."""
     return MIE_GRUNEISEN, mie_gruneisen_params(rho0=1000.0, c_bulk=1480.0, s1=2.56,
                                                s2=-1.986, s3=0.2268, gamma0=0.4934,
@@ -34,7 +33,7 @@ def water_mie_gruneisen(p_min=NO_CUTOFF):
 
 
 def tnt_jwl(p_min=NO_CUTOFF):
-    """JWL TNT products (Dobratz & Crawford 1985, LLNL UCRL-52997; physics.md 2.1 [R/C]):
+    """JWL TNT products (Dobratz & Crawford 1985, LLNL UCRL-52997; docs/theory.md):
     rho0 1630, A 3.712e11 Pa, B 3.231e9 Pa, R1 4.15, R2 0.95, omega 0.30,
     E0 = 7.0e9 J/m^3, i.e. e0 = E0/rho0 = 4.294e6 J/kg (slot 6).  D = 6930 m/s,
     P_CJ = 21 GPa.  Constant-volume burn state p(rho0, e0) = 8.38 GPa."""

@@ -43,7 +43,7 @@ from .eos_bridge import specific_energy
 from .mesh import StructuredMesh, focused_edges, uniform_edges
 from .solver import FVSolver
 
-CHARGE_RADIUS = 0.01803  # m, 0.04 kg TNT at 1630 kg/m^3 (physics.md 1.3)
+CHARGE_RADIUS = 0.01803  # m, 0.04 kg TNT at 1630 kg/m^3 (docs/theory.md)
 GAUGE_RATIOS = (7.0, 9.0)
 
 

@@ -1,10 +1,10 @@
-"""Empirical shock-wave laws for TNT in water (physics.md 1.1-1.3), SI units.
+"""Empirical shock-wave laws for TNT in water (docs/theory.md), SI units.
 
 Notation: W charge mass [kg], R standoff [m] from the charge centre, x = W^(1/3)/R
 [kg^(1/3)/m], r0 the charge radius.  For TNT at 1630 kg/m^3, W^(1/3)/r0 = 18.97, so
 R/r0 fixes x = 18.97/(R/r0).
 
-Caveats (physics.md 1.1-1.3):
+Caveats (docs/theory.md):
 
 * Zamyshlyaev & Yakovlev (1967; US translation 1973) are recalled from secondary
   sources, not the original text.  The near-field peak 44.1 x^1.5 MPa (6 <= R/r0 <= 12)
@@ -30,7 +30,7 @@ TNT_DENSITY = 1630.0  # kg/m^3
 
 ZAMYSHLYAEV_NEAR_RANGE = (6.0, 12.0)  # R/r0
 ZAMYSHLYAEV_FAR_RANGE = (12.0, 240.0)  # R/r0
-COLE_RANGE = (12.0, 240.0)  # R/r0; physics.md 1.2: valid for R/r0 >~ 10-12
+COLE_RANGE = (12.0, 240.0)  # R/r0; docs/theory.md: valid for R/r0 >~ 10-12
 
 COLE_PEAK_PA = 52.4e6  # P_m = 52.4 MPa x^1.13
 COLE_PEAK_EXPONENT = 1.13

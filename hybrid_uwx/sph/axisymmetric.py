@@ -6,7 +6,7 @@ A_i = m_i / (2 pi r_i rho_i), and the 2D SPH operators of the meridian plane use
 weights A_j in place of the Cartesian volumes m_j / rho_j.
 
 **Formulation: the variational (Lagrangian) ring form** of Petschek & Libersky (1993) and
-Garcia-Senz, Relano, Cabezon & Bravo (2009, MNRAS 392:346; physics.md 4b), derived from
+Garcia-Senz, Relano, Cabezon & Bravo (2009, MNRAS 392:346; docs/theory.md), derived from
 L = sum_i m_i (u_i^2/2 - e_i(rho_i)) with rho_i = eta_i / (2 pi r_i), but with the density
 evolved by its own continuity equation (as in the Cartesian delta-SPH scheme) rather than
 by the summation eta_i = sum_j m_j W_ij, and in the volume-weighted (delta-SPH) pair form

@@ -1,6 +1,6 @@
 """A spherical explosive charge in water as two SPH materials.
 
-Instantaneous ("constant-volume") detonation (physics.md 2.1): at t = 0 the whole charge is
+Instantaneous ("constant-volume") detonation (docs/theory.md): at t = 0 the whole charge is
 detonation products at the unreacted density rho0 with the detonation energy e0 per unit
 mass, so p = p_JWL(rho0, e0) = 8.38 GPa for TNT, and the water around it is at rest in its
 ambient state.

@@ -1,7 +1,7 @@
 """Non-reflecting far field: an absorbing sponge layer that relaxes the fluid to ambient.
 
 Inside a layer of width W along the absorbing outer boundary, each fluid particle is
-relaxed towards the ambient state of its material (physics.md 3.8 (b); the "damping zone"
+relaxed towards the ambient state of its material (docs/theory.md; the "damping zone"
 of Israeli & Orszag 1981, JCP 41:115, in the form used for SPH wave tanks, e.g. Altomare
 et al. 2017, Coast. Eng. 127:37):
 
