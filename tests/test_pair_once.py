@@ -1,12 +1,13 @@
-"""The solver's pair loops visit each pair of fluid particles once and add to both:
-``equations.fluid_rates_pairs`` in Cartesian runs, ``operators.
-renormalised_gradients_pairs`` in all.  Checked against the per-target loops
-(``equations.fluid_rates``, the rates loop of the (r, z) runs, and ``operators.
-renormalised_gradients``), which sum every target's own list: independent codings of the
-same sums, so on the same particles they must agree to round-off, on states with periodic
-images, wall ghosts, symmetry planes, axis images, several materials, variable h and the
-corrected force; and the pair-once sums, whose order the chunks fix, must not depend on
-the thread count.
+"""The solver's pair loops visit each pair of fluid particles once and add to both
+(``equations.fluid_rates_pairs``, ``operators.renormalised_gradients_pairs``, in Cartesian
+and (r, z) runs).  Checked against the per-target loops (``equations.fluid_rates``,
+``operators.renormalised_gradients``), which sum every target's own list.  Both call the
+same pair terms (``sph.pair_terms``): the traversals differ in which pairs they visit, in
+the second particle's side of each pair (the vectors reversed, the roles swapped) and in
+the scatter, so on the same particles they must agree to round-off, on states with
+periodic images, wall ghosts, symmetry planes, axis images, several materials, variable
+h, the standard, ring and corrected forces, both viscosity forms and shifting; and the
+pair-once sums, whose order the chunks fix, must not depend on the thread count.
 """
 import numba
 import numpy as np
@@ -16,7 +17,7 @@ import hybrid_uwx.sph.solver as solver_module
 from hybrid_uwx.io.case import load_case
 from hybrid_uwx.sph.equations import fluid_rates, fluid_rates_pairs
 from hybrid_uwx.sph.neighbours import MIN_CHUNK, pair_chunks
-from hybrid_uwx.sph.operators import renormalised_gradients
+from hybrid_uwx.sph.operators import renormalised_gradients, renormalised_gradients_pairs
 
 CASES = [
     ("periodic-box", ["dim=2", "cells=40", "velocity=1.0"], True),
@@ -24,9 +25,12 @@ CASES = [
     ("dambreak-2d", ["dx=0.0146"], True),
     ("hydrostatic-2d", [], False),
     ("undex-3d", ["dx=0.009", "size=0.46"], False),
+    # (r, z): the corrected ring force with the bulk viscosity (the case's default), and
+    # the standard ring force with the Monaghan viscosity, both with shifting
+    ("undex-axisym", ["dx=0.009", "size=0.46"], True),
+    ("undex-axisym", ["dx=0.009", "size=0.46", "pressure_force=standard",
+                      "viscosity_form=monaghan", "alpha=1.0", "beta=2.0"], True),
 ]
-# the (r, z) runs keep the per-target rates loop, but visit each pair once in the
-# renormalisation pass
 RENORMALISATION_CASES = CASES + [("undex-axisym", ["dx=0.009", "size=0.46"], False)]
 
 
@@ -62,18 +66,14 @@ def captured_call(name, overrides, want_shift, monkeypatch, which="rates"):
 
 @pytest.mark.parametrize("name, overrides, want_shift", CASES)
 def test_pair_once_loop_equals_the_per_target_loop(name, overrides, want_shift, monkeypatch):
-    solver, args = captured_call(name, overrides, want_shift, monkeypatch)
-    (targets, target_of, starts, offsets, neighbours, x, v, rho, inv_rho, mass, volume, p, c, h,
-     material, correction, source_correction, corrected, grad, own, dim, alpha, beta, delta,
-     gravity, inv_w_dx, shift_r, want, drho, dv, de, shift_sum, max_mu) = args
+    _, args = captured_call(name, overrides, want_shift, monkeypatch)
+    targets, target_of, starts, offsets, neighbours = args[:5]
+    physics, (drho, dv, de, shift_sum, max_mu) = args[5:-5], args[-5:]
+    want = physics[-3]
     nt = targets.size
     reference = [np.empty(nt), np.empty((nt, 3)), np.empty(nt), np.empty((nt, 3)),
                  np.empty(nt)]
-    spacing = h[targets] / solver.config.h_over_dx
-    fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, material,
-                np.zeros(x.shape[0], dtype=np.int64), correction, source_correction,
-                corrected, grad, own, dim, alpha, beta, delta, gravity, spacing, shift_r,
-                want, False, 0.0, *reference)
+    fluid_rates(targets, offsets, neighbours, *physics, *reference)
     names = ["drho", "dv", "de", "shift_sum", "max_mu"] if want else \
         ["drho", "dv", "de", "max_mu"]
     outputs = dict(zip(["drho", "dv", "de", "shift_sum", "max_mu"],
@@ -115,17 +115,26 @@ def test_pair_once_renormalisation_equals_the_per_target_pass(name, overrides, w
                                    err_msg=key)
 
 
-def test_pair_once_loop_does_not_depend_on_the_thread_count(monkeypatch):
-    _, args = captured_call("dambreak-2d", ["dx=0.0146"], True, monkeypatch)
-    *inputs, drho, dv, de, shift_sum, max_mu = args
+@pytest.mark.parametrize("which", ["rates", "renormalisation"])
+@pytest.mark.parametrize("name, overrides", [("dambreak-2d", ["dx=0.0146"]),
+                                             ("undex-axisym", ["dx=0.009", "size=0.46"])])
+def test_pair_once_loops_do_not_depend_on_the_thread_count(name, overrides, which,
+                                                           monkeypatch):
+    _, args = captured_call(name, overrides, True, monkeypatch, which)
+    if which == "rates":
+        function, outputs = fluid_rates_pairs, range(len(args) - 5, len(args))
+    else:
+        function, outputs = renormalised_gradients_pairs, (13, 14, 15, 16, 19)
     threads = numba.get_num_threads()
     results = []
     try:
         for n in sorted({1, threads}):
             numba.set_num_threads(n)
-            out = [np.empty_like(a) for a in (drho, dv, de, shift_sum, max_mu)]
-            fluid_rates_pairs(*inputs, *out)
-            results.append(out)
+            call = list(args)
+            for k in outputs:
+                call[k] = np.zeros_like(args[k])   # outputs a pass leaves alone stay 0
+            function(*call)
+            results.append([call[k] for k in outputs])
     finally:
         numba.set_num_threads(threads)
     for first, other in zip(results[0], results[-1]):

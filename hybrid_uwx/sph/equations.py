@@ -50,225 +50,81 @@ pair pass; it is summed only when ``want_shift`` is set.
 Every pair contribution is computed from (x_i - x_j), which is exactly antisymmetric, so
 the momentum sum over all particles cancels to round-off.
 """
-import math
-
 import numpy as np
 from numba import njit, prange
 
-from .kernels import kernel_and_gradient_factor, kernel_value
+from .kernels import kernel_value
+from .pair_terms import (MU, NO_RATES, FluidSources, RateParameters, add_rates,
+                         add_rates_to_row, fluid_pair, fluid_particle, inverse_radius,
+                         matrix9, other_rates, own_rates, pair_geometry, rate_columns, rates_of_row, store_rates)
 
-WALL_KIND = 1
 
-
-@njit(cache=True, parallel=True, fastmath={"contract", "arcp"})
-def fluid_rates(targets, offsets, neighbours, x, v, rho, mass, volume, p, c, h, material,
-                kind, correction, source_correction, corrected_force, grad_rho, grad_rho_self,
-                dim, alpha, beta, delta, gravity, spacing, shift_r, want_shift, axisym,
-                axis_floor, drho, dv, de, shift_sum, max_mu):
+@njit(cache=True, parallel=True)
+def fluid_rates(targets, offsets, neighbours, x, v, rho, inv_rho, mass, volume, p, c, h,
+                material, correction, source_correction, corrected_force, grad_rho,
+                grad_rho_self, dim, alpha, beta, delta, gravity, inv_w_dx, shift_r, want_shift,
+                axisym, axis_floor, drho, dv, de, shift_sum, max_mu):
     """Fill drho (nt,), dv (nt, 3), de (nt,), shift_sum (nt, 3), max_mu (nt,) for the
-    targets.  ``mass`` is the mass in the artificial viscosity: the particle mass in
-    Cartesian runs, the meridian areal mass rho_j A_j in axisymmetric ones (``axisym``, see
-    ``sph.axisymmetric``, whose ring form replaces the pressure, energy and continuity sums
-    there, with 1/r_i floored at ``axis_floor`` h_i).  ``grad_rho`` (N, 3) is <grad rho>^L
-    for every source (images included);
-    for wall ghosts, whose gradient is not computed, the target's own gradient is used
-    (``grad_rho_self`` says which sources have their own).  ``volume`` is m/rho.
-
-    The kernel and its gradient factor come from 1/h_ij without further divisions (the
-    hot loop's cost is mostly divisions and loads)."""
-    use_delta = delta > 0.0
+    targets, each target summing its own list.  Every array but ``correction`` (nt, 3, 3),
+    the targets' L, and ``inv_w_dx`` (nt,), 1/W(dx_t, h_t), is indexed by source (images
+    and wall ghosts included): ``inv_rho`` is 1/rho, ``volume`` the weight V_j = m_j/rho_j
+    (the meridian area A_j in (r, z)), ``mass`` the mass of the artificial viscosity (the
+    areal mass rho_j A_j in (r, z)), ``source_correction`` every source's L (used with
+    ``corrected_force``), ``grad_rho`` (N, 3) <grad rho>^L, where ``grad_rho_self`` says
+    which sources have their own (wall ghosts take the target's).  ``axisym``: the (r, z)
+    ring form of ``sph.axisymmetric``, 1/r_i floored at ``axis_floor`` h_i.  The pair
+    terms are those of ``pair_terms``, as in ``fluid_rates_pairs``."""
+    src = FluidSources(x, v, rho, inv_rho, mass, volume, p, c, h, material, grad_rho,
+                       grad_rho_self)
+    par = RateParameters(dim, alpha, beta, delta, shift_r, want_shift, corrected_force,
+                         axisym, axis_floor)
     for t in prange(targets.shape[0]):
-        i = targets[t]
-        # the correction matrix in registers: the compiler cannot hoist array loads out of
-        # the pair loop (the output arrays might alias it)
-        l00 = correction[t, 0, 0]
-        l01 = correction[t, 0, 1]
-        l02 = correction[t, 0, 2]
-        l10 = correction[t, 1, 0]
-        l11 = correction[t, 1, 1]
-        l12 = correction[t, 1, 2]
-        l20 = correction[t, 2, 0]
-        l21 = correction[t, 2, 1]
-        l22 = correction[t, 2, 2]
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2]
-        vi0 = v[i, 0]
-        vi1 = v[i, 1]
-        vi2 = v[i, 2]
-        rhoi = rho[i]
-        pi = p[i]
-        ci = c[i]
-        hi = h[i]
-        gi0 = grad_rho[i, 0]
-        gi1 = grad_rho[i, 1]
-        gi2 = grad_rho[i, 2]
-        inv_rhoi = 1.0 / rhoi
-        mi = material[i]
-        inv_w_dx = 1.0 / kernel_value(spacing[t], hi, dim)
-        # axisymmetric (x0 = r, x1 = z): 1/r floored at axis_floor h next to the axis
-        inv_ri = 1.0 / max(xi0, axis_floor * hi) if axisym else 0.0
-        flow = 0.0
-        hoop_sum = 0.0
-        hoop_z = 0.0
-        div = 0.0
-        diffusion = 0.0
-        a0 = 0.0
-        a1 = 0.0
-        a2 = 0.0
-        work = 0.0
-        s0 = 0.0
-        s1 = 0.0
-        s2 = 0.0
-        mu_max = 0.0
-        visc_work = 0.0
-        for s in range(offsets[t], offsets[t + 1]):
-            j = neighbours[s]
-            dx0 = xi0 - x[j, 0]
-            dx1 = xi1 - x[j, 1]
-            dx2 = xi2 - x[j, 2]
-            r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
-            if r2 == 0.0:
-                continue
-            r = math.sqrt(r2)
-            hij = 0.5 * (hi + h[j])
-            inv_h = 1.0 / hij
-            vol = volume[j]
-            w, f = kernel_and_gradient_factor(r, inv_h, dim)
-            if f == 0.0:
-                continue
-            gw0 = f * dx0
-            gw1 = f * dx1
-            gw2 = f * dx2
-            du0 = vi0 - v[j, 0]
-            du1 = vi1 - v[j, 1]
-            du2 = vi2 - v[j, 2]
-            # corrected divergence: sum (u_j - u_i) . L_i grad W V_j
-            lg0 = l00 * gw0 + l01 * gw1 + l02 * gw2
-            lg1 = l10 * gw0 + l11 * gw1 + l12 * gw2
-            lg2 = l20 * gw0 + l21 * gw1 + l22 * gw2
-            div -= (du0 * lg0 + du1 * lg1 + du2 * lg2) * vol
-            udotgw = du0 * gw0 + du1 * gw1 + du2 * gw2
-            geometric = 1.0
-            if corrected_force:
-                # conservative corrected pressure force: (w p_i L_i + p_j L_j) grad W, its
-                # work p_i/rho_i w u_ij . L_i grad W (module docstring)
-                mj0 = (source_correction[j, 0, 0] * gw0 + source_correction[j, 0, 1] * gw1
-                       + source_correction[j, 0, 2] * gw2)
-                mj1 = (source_correction[j, 1, 0] * gw0 + source_correction[j, 1, 1] * gw1
-                       + source_correction[j, 1, 2] * gw2)
-                mj2 = (source_correction[j, 2, 0] * gw0 + source_correction[j, 2, 1] * gw1
-                       + source_correction[j, 2, 2] * gw2)
-                weight = 1.0
-                if axisym:
-                    rj = abs(x[j, 0])
-                    weight = rj * inv_ri
-                    geometric = 0.5 * (xi0 + rj) * inv_ri
-                    hoop_sum += (rj - xi0) * gw0 * vol
-                    hoop_z += (rj - xi0) * gw1 * vol
-                wpi = weight * pi * inv_rhoi * vol
-                pj = p[j] * inv_rhoi * vol
-                a0 -= wpi * lg0 + pj * mj0
-                a1 -= wpi * lg1 + pj * mj1
-                a2 -= wpi * lg2 + pj * mj2
-                work += wpi * (du0 * lg0 + du1 * lg1 + du2 * lg2)
-            elif axisym:
-                # variational ring forces (sph.axisymmetric): weight r_j / r_i, an axis
-                # image carrying the radius |r_j| of its ring (antisymmetric image pairs)
-                rj = abs(x[j, 0])
-                weight = rj * inv_ri
-                pres = (weight * pi + p[j]) * inv_rhoi * vol
-                a0 -= pres * gw0
-                a1 -= pres * gw1
-                flow -= weight * (du0 * gw0 + du1 * gw1) * vol
-                hoop_sum += (rj - xi0) * gw0 * vol
-                geometric = 0.5 * (xi0 + rj) * inv_ri
-            else:
-                psum = (pi + p[j]) * vol * inv_rhoi
-                a0 -= psum * gw0
-                a1 -= psum * gw1
-                a2 -= psum * gw2
-                work += 0.5 * psum * udotgw
-            # Monaghan artificial viscosity, approaching pairs only
-            udotx = du0 * dx0 + du1 * dx1 + du2 * dx2
-            if udotx < 0.0:
-                mu = hij * udotx / (r2 + 0.01 * hij * hij)
-                if -mu > mu_max:
-                    mu_max = -mu
-                visc = (-alpha * 0.5 * (ci + c[j]) * mu + beta * mu * mu) \
-                    / (0.5 * (rhoi + rho[j])) * mass[j] * geometric
-                a0 -= visc * gw0
-                a1 -= visc * gw1
-                a2 -= visc * gw2
-                work += 0.5 * visc * udotgw
-                visc_work += 0.5 * visc * udotgw
-            if use_delta and material[j] == mi:
-                if grad_rho_self[j]:
-                    gs0 = gi0 + grad_rho[j, 0]
-                    gs1 = gi1 + grad_rho[j, 1]
-                    gs2 = gi2 + grad_rho[j, 2]
-                else:
-                    gs0 = 2.0 * gi0
-                    gs1 = 2.0 * gi1
-                    gs2 = 2.0 * gi2
-                # x_j - x_i = -dx
-                jump = 2.0 * (rho[j] - rhoi) / r2
-                psi0 = -jump * dx0 - gs0
-                psi1 = -jump * dx1 - gs1
-                psi2 = -jump * dx2 - gs2
-                diffusion += delta * hij * 0.5 * (ci + c[j]) \
-                    * (psi0 * gw0 + psi1 * gw1 + psi2 * gw2) * vol
-            if want_shift:
-                wr = w * inv_w_dx
-                wr2 = wr * wr
-                fac = (1.0 + shift_r * wr2 * wr2) * vol
-                s0 += fac * gw0
-                s1 += fac * gw1
-                s2 += fac * gw2
-        if axisym:
-            # energy: the divergence that pairs with the variational forces, with the hoop
-            # term carrying the same discrete factor S_i as the hoop force (conservation;
-            # S_i = 1 with the corrected force, whose L_i makes the weighted sum exact);
-            # continuity: the corrected meridian divergence plus u_r / r, exact for a
-            # linear velocity field, so the ring volumes keep tiling the meridian plane
-            if corrected_force:
-                # S_i = e_r . L_i sum_j (|r_j| - r_i) grad W V_j: 1 away from the axis
-                hoop = l00 * hoop_sum + l01 * hoop_z
-                a0 += pi * inv_rhoi * inv_ri * hoop
-                work -= pi * inv_rhoi * vi0 * inv_ri * hoop
-            else:
-                a0 += pi * inv_rhoi * inv_ri * hoop_sum
-                work = visc_work - pi * inv_rhoi * (flow + vi0 * inv_ri * hoop_sum)
-            div += vi0 * inv_ri
-        drho[t] = -rhoi * div + diffusion
-        dv[t, 0] = a0 + gravity[0]
-        dv[t, 1] = a1 + gravity[1]
-        dv[t, 2] = a2 + gravity[2]
-        de[t] = work
-        shift_sum[t, 0] = s0
-        shift_sum[t, 1] = s1
-        shift_sum[t, 2] = s2
-        max_mu[t] = mu_max
+        _target_rates(t, targets, offsets, neighbours, src, par, correction, source_correction,
+                      inv_w_dx, gravity, drho, dv, de, shift_sum, max_mu)
+
+
+# The loop bodies are plain (not parallel) functions called from the parallel loops: the
+# terms inline into them, out of sight of the parallel passes' array analysis (which takes
+# tuples for array shapes)
+@njit(cache=True, fastmath={"contract", "arcp"}, _nrt=False)
+def _target_rates(t, targets, offsets, neighbours, src, par, correction, source_correction,
+                  inv_w_dx, gravity, drho, dv, de, shift_sum, max_mu):
+    """Target t's rates from its own list."""
+    i = targets[t]
+    own = fluid_particle(src, i, matrix9(correction, t), inv_w_dx[t],
+                         inverse_radius(src, i, par))
+    sums = NO_RATES
+    mu_max = 0.0
+    for s in range(offsets[t], offsets[t + 1]):
+        j = neighbours[s]
+        dx, r2, h_ab, w, f = pair_geometry(own.x, own.h, src.x, src.h, j, par.dim)
+        if f != 0.0:
+            pair = fluid_pair(own, src, j, dx, r2, h_ab, w, f, source_correction, j,
+                              par.corrected_force, par)
+            sums = add_rates(sums, own_rates(pair, own, src, j, par))
+            mu_max = max(mu_max, -pair.mu)
+    store_rates(t, own, sums, mu_max, gravity, par, drho, dv, de, shift_sum, max_mu)
 
 
 # ----------------------------------------------------------------------------------------
-# The same rates, each pair evaluated once (Cartesian runs)
+# The same rates, each pair evaluated once
 #
-# Every pair term above is built from quantities that are symmetric in the pair (r, h_ij,
-# W, the grad factor f, mu_ij, c_ij, rho_ij) and from the antisymmetric dx, grad W and
+# Every pair term is built from quantities that are symmetric in the pair (r, h_ij, W, the
+# grad factor f, mu_ij, c_ij, rho_ij, Pi_ij) and from the antisymmetric dx, grad W and
 # u_ij, so the contribution of a pair to its second particle follows from the one to its
-# first at the cost of the accumulation alone (derivation in ``fluid_rates_pairs``).  The
-# loop below therefore visits a pair of fluid targets once, from the one with the smaller
-# target index, and adds to both; a source that is not a target (a periodic or mirror
-# image, a wall ghost) gets nothing and is visited from its target as before.  Scatter
-# without races: the targets are cut into consecutive chunks, each at least as long as the
-# reach of its targets' lists (the largest target index a chunk's pairs write to lies
-# below the start of the next-but-one chunk), and the even chunks run in parallel, then
-# the odd ones.  The chunks depend only on the lists, not on the thread count, so every
-# sum is taken in the same order on any number of threads: the answer does not depend on
-# the thread count (``neighbours.pair_chunks``).  Requires symmetric lists (j in the list
-# of i if and only if i in the list of j), which the pair criterion |x_i - x_j| < h_i + h_j
-# gives (``neighbours``).
+# first (``pair_terms.other_rates``) at the cost of the accumulation and the few products
+# that differ (L_j grad W, the weights of the second particle).  The loop below therefore
+# visits a pair of fluid targets once, from the one with the smaller target index, and
+# adds to both; a source that is not a target (a periodic or mirror image, a wall ghost)
+# gets nothing and is visited from its target as before.  Scatter without races: the
+# targets are cut into consecutive chunks, each at least as long as the reach of its
+# targets' lists (the largest target index a chunk's pairs write to lies below the start
+# of the next-but-one chunk), and the even chunks run in parallel, then the odd ones.  The
+# chunks depend only on the lists, not on the thread count, so every sum is taken in the
+# same order on any number of threads: the answer does not depend on the thread count
+# (``neighbours.pair_chunks``).  Requires symmetric lists (j in the list of i if and only
+# if i in the list of j), which the pair criterion |x_i - x_j| < h_i + h_j gives
+# (``neighbours``).
 
 @njit(cache=True, parallel=True)
 def inverse_kernel_values(r, h, dim):
@@ -279,226 +135,73 @@ def inverse_kernel_values(r, h, dim):
     return out
 
 
-@njit(cache=True, parallel=True, fastmath={"contract", "arcp"})
+@njit(cache=True, parallel=True)
 def fluid_rates_pairs(targets, target_of, starts, offsets, neighbours, x, v, rho, inv_rho,
-                      mass, volume, p, c, h, material, correction, source_correction, corrected_force,
-                      grad_rho, grad_rho_self, dim, alpha, beta, delta, gravity, inv_w_dx,
-                      shift_r, want_shift, drho, dv, de, shift_sum, max_mu):
-    """The Cartesian rates of ``fluid_rates`` (same arguments and outputs, less the
-    axisymmetric ones; ``inv_rho`` is 1/rho of every source, ``target_of`` maps a source
-    to its target index or -1, ``starts`` from ``pair_chunks``, ``inv_w_dx`` (nt,) is
-    1/W(dx_t, h_t)), each pair of targets
-    evaluated once.  The second particle's terms, with dx, grad W and u_ij reversed and
-    V_i = m_i/rho_i (i the visiting target, j the visited):
-        div_j      -= (u_ij . L_j grad_i W_ij) V_i
-        a_j        += (p_i + p_j) V_i / rho_j grad_i W_ij   (standard force), or
-                      (p_j L_j + p_i L_i) grad_i W_ij V_i / rho_j   (corrected force)
-        work_j     += (1/2)(p_i + p_j) V_i / rho_j u_ij . grad_i W_ij, or
-                      p_j / rho_j V_i u_ij . L_j grad_i W_ij
-        viscosity  a_j += Pi_ij m_i grad_i W_ij, work_j += (1/2) Pi_ij m_i u_ij . grad_i W_ij
-        delta      diffusion_j -= delta h_ij c_ij (psi_ij . grad_i W_ij) V_i
-                   (psi_ji = psi_ij: both the jump and the gradient sum are symmetric)
-        shifting   s_j -= [1 + R (W_ij / W(dx_j))^4] V_i grad_i W_ij."""
+                      mass, volume, p, c, h, material, correction, source_correction,
+                      corrected_force, grad_rho, grad_rho_self, dim, alpha, beta, delta,
+                      gravity, inv_w_dx, shift_r, want_shift, axisym, axis_floor, drho, dv,
+                      de, shift_sum, max_mu):
+    """The rates of ``fluid_rates`` (same arguments and outputs, plus ``target_of``, which
+    maps a source to its target index or -1, and the chunks ``starts`` of ``pair_chunks``),
+    each pair of targets evaluated once and added to both (``pair_terms.own_rates`` and
+    ``other_rates``); in (r, z) as in Cartesian runs.  The second target's L_j is its own
+    row of ``correction``; a source that is not a target takes ``source_correction``."""
     nt = targets.shape[0]
     nchunk = starts.shape[0] - 1
-    # the sums of each target in one row (one cache line): drho, dv (3), de, max_mu
-    acc = np.zeros((nt, 8))
-    for t in prange(nt):
-        for a in range(3):
-            shift_sum[t, a] = 0.0
-    use_delta = delta > 0.0
+    src = FluidSources(x, v, rho, inv_rho, mass, volume, p, c, h, material, grad_rho,
+                       grad_rho_self)
+    par = RateParameters(dim, alpha, beta, delta, shift_r, want_shift, corrected_force,
+                         axisym, axis_floor)
+    # each target's sums in one row (``pair_terms.rate_columns``)
+    acc = np.zeros((nt, rate_columns(axisym, want_shift)))
+    inv_r = np.zeros(nt)
+    if axisym:
+        for t in prange(nt):
+            inv_r[t] = inverse_radius(src, targets[t], par)
     for phase in range(2):
         for kk in prange((nchunk - phase + 1) // 2):
-            k = 2 * kk + phase
-            for t in range(starts[k], starts[k + 1]):
-                i = targets[t]
-                l00 = correction[t, 0, 0]
-                l01 = correction[t, 0, 1]
-                l02 = correction[t, 0, 2]
-                l10 = correction[t, 1, 0]
-                l11 = correction[t, 1, 1]
-                l12 = correction[t, 1, 2]
-                l20 = correction[t, 2, 0]
-                l21 = correction[t, 2, 1]
-                l22 = correction[t, 2, 2]
-                xi0 = x[i, 0]
-                xi1 = x[i, 1]
-                xi2 = x[i, 2]
-                vi0 = v[i, 0]
-                vi1 = v[i, 1]
-                vi2 = v[i, 2]
-                rhoi = rho[i]
-                pi = p[i]
-                ci = c[i]
-                hi = h[i]
-                gi0 = grad_rho[i, 0]
-                gi1 = grad_rho[i, 1]
-                gi2 = grad_rho[i, 2]
-                inv_rhoi = inv_rho[i]
-                mi = material[i]
-                massi = mass[i]
-                voli = volume[i]
-                iwi = inv_w_dx[t]
-                div = 0.0
-                diffusion = 0.0
-                a0 = 0.0
-                a1 = 0.0
-                a2 = 0.0
-                work = 0.0
-                s0 = 0.0
-                s1 = 0.0
-                s2 = 0.0
-                mu_max = 0.0
-                for s in range(offsets[t], offsets[t + 1]):
-                    j = neighbours[s]
-                    tj = target_of[j]
-                    if tj >= 0 and tj <= t:
-                        continue        # visited from tj (or the particle itself)
-                    dx0 = xi0 - x[j, 0]
-                    dx1 = xi1 - x[j, 1]
-                    dx2 = xi2 - x[j, 2]
-                    r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
-                    if r2 == 0.0:
-                        continue
-                    hij = 0.5 * (hi + h[j])
-                    inv_h = 1.0 / hij
-                    w, f = kernel_and_gradient_factor(math.sqrt(r2), inv_h, dim)
-                    if f == 0.0:
-                        continue
-                    both = tj >= 0
-                    volj = volume[j]
-                    rhoj = rho[j]
-                    pj = p[j]
-                    gw0 = f * dx0
-                    gw1 = f * dx1
-                    gw2 = f * dx2
-                    du0 = vi0 - v[j, 0]
-                    du1 = vi1 - v[j, 1]
-                    du2 = vi2 - v[j, 2]
-                    lg0 = l00 * gw0 + l01 * gw1 + l02 * gw2
-                    lg1 = l10 * gw0 + l11 * gw1 + l12 * gw2
-                    lg2 = l20 * gw0 + l21 * gw1 + l22 * gw2
-                    dlg = du0 * lg0 + du1 * lg1 + du2 * lg2
-                    div -= dlg * volj
-                    udotgw = du0 * gw0 + du1 * gw1 + du2 * gw2
-                    # L_j grad_i W_ij: the second target's own L, or a source's L
-                    if both:
-                        mj0 = (correction[tj, 0, 0] * gw0 + correction[tj, 0, 1] * gw1
-                               + correction[tj, 0, 2] * gw2)
-                        mj1 = (correction[tj, 1, 0] * gw0 + correction[tj, 1, 1] * gw1
-                               + correction[tj, 1, 2] * gw2)
-                        mj2 = (correction[tj, 2, 0] * gw0 + correction[tj, 2, 1] * gw1
-                               + correction[tj, 2, 2] * gw2)
-                    elif corrected_force:
-                        mj0 = (source_correction[j, 0, 0] * gw0
-                               + source_correction[j, 0, 1] * gw1
-                               + source_correction[j, 0, 2] * gw2)
-                        mj1 = (source_correction[j, 1, 0] * gw0
-                               + source_correction[j, 1, 1] * gw1
-                               + source_correction[j, 1, 2] * gw2)
-                        mj2 = (source_correction[j, 2, 0] * gw0
-                               + source_correction[j, 2, 1] * gw1
-                               + source_correction[j, 2, 2] * gw2)
-                    else:
-                        mj0 = 0.0
-                        mj1 = 0.0
-                        mj2 = 0.0
-                    b0 = 0.0
-                    b1 = 0.0
-                    b2 = 0.0
-                    bwork = 0.0
-                    inv_rhoj = inv_rho[j]
-                    if corrected_force:
-                        wpi = pi * inv_rhoi * volj
-                        pji = pj * inv_rhoi * volj
-                        a0 -= wpi * lg0 + pji * mj0
-                        a1 -= wpi * lg1 + pji * mj1
-                        a2 -= wpi * lg2 + pji * mj2
-                        work += wpi * dlg
-                        if both:
-                            wpj = pj * inv_rhoj * voli
-                            pij = pi * inv_rhoj * voli
-                            b0 = wpj * mj0 + pij * lg0
-                            b1 = wpj * mj1 + pij * lg1
-                            b2 = wpj * mj2 + pij * lg2
-                            bwork = wpj * (du0 * mj0 + du1 * mj1 + du2 * mj2)
-                    else:
-                        psum = (pi + pj) * volj * inv_rhoi
-                        a0 -= psum * gw0
-                        a1 -= psum * gw1
-                        a2 -= psum * gw2
-                        work += 0.5 * psum * udotgw
-                        if both:
-                            qsum = (pi + pj) * voli * inv_rhoj
-                            b0 = qsum * gw0
-                            b1 = qsum * gw1
-                            b2 = qsum * gw2
-                            bwork = 0.5 * qsum * udotgw
-                    # approaching pairs only, without a branch (mu = 0 otherwise)
-                    mu = hij * min(du0 * dx0 + du1 * dx1 + du2 * dx2, 0.0) \
-                        / (r2 + 0.01 * hij * hij)
-                    mu_max = max(mu_max, -mu)
-                    pi_ij = (-alpha * 0.5 * (ci + c[j]) * mu + beta * mu * mu) \
-                        / (0.5 * (rhoi + rhoj))
-                    visc = pi_ij * mass[j]
-                    a0 -= visc * gw0
-                    a1 -= visc * gw1
-                    a2 -= visc * gw2
-                    work += 0.5 * visc * udotgw
-                    if both:
-                        visc = pi_ij * massi
-                        b0 += visc * gw0
-                        b1 += visc * gw1
-                        b2 += visc * gw2
-                        bwork += 0.5 * visc * udotgw
-                    dterm = 0.0
-                    if use_delta and material[j] == mi:
-                        if both or grad_rho_self[j]:
-                            gs0 = gi0 + grad_rho[j, 0]
-                            gs1 = gi1 + grad_rho[j, 1]
-                            gs2 = gi2 + grad_rho[j, 2]
-                        else:
-                            gs0 = 2.0 * gi0
-                            gs1 = 2.0 * gi1
-                            gs2 = 2.0 * gi2
-                        # psi_ij . grad W, with (x_j - x_i) . grad W = -f r^2
-                        dterm = delta * hij * 0.5 * (ci + c[j]) \
-                            * (-2.0 * f * (rhoj - rhoi) - (gs0 * gw0 + gs1 * gw1 + gs2 * gw2))
-                        diffusion += dterm * volj
-                    if want_shift:
-                        wr = w * iwi
-                        wr2 = wr * wr
-                        fac = (1.0 + shift_r * wr2 * wr2) * volj
-                        s0 += fac * gw0
-                        s1 += fac * gw1
-                        s2 += fac * gw2
-                    if both:
-                        acc[tj, 0] += (rhoj * (du0 * mj0 + du1 * mj1 + du2 * mj2) - dterm) * voli
-                        acc[tj, 1] += b0
-                        acc[tj, 2] += b1
-                        acc[tj, 3] += b2
-                        acc[tj, 4] += bwork
-                        if want_shift:
-                            wr = w * inv_w_dx[tj]
-                            wr2 = wr * wr
-                            fac = (1.0 + shift_r * wr2 * wr2) * voli
-                            shift_sum[tj, 0] -= fac * gw0
-                            shift_sum[tj, 1] -= fac * gw1
-                            shift_sum[tj, 2] -= fac * gw2
-                        acc[tj, 5] = max(acc[tj, 5], -mu)
-                acc[t, 0] += -rhoi * div + diffusion
-                acc[t, 1] += a0 + gravity[0]
-                acc[t, 2] += a1 + gravity[1]
-                acc[t, 3] += a2 + gravity[2]
-                acc[t, 4] += work
-                acc[t, 5] = max(acc[t, 5], mu_max)
-                shift_sum[t, 0] += s0
-                shift_sum[t, 1] += s1
-                shift_sum[t, 2] += s2
-    for t in prange(nt):
-        drho[t] = acc[t, 0]
-        dv[t, 0] = acc[t, 1]
-        dv[t, 1] = acc[t, 2]
-        dv[t, 2] = acc[t, 3]
-        de[t] = acc[t, 4]
-        max_mu[t] = acc[t, 5]
+            _chunk_rates(2 * kk + phase, starts, targets, target_of, offsets, neighbours, src,
+                         par, correction, source_correction, inv_w_dx, inv_r, acc)
+    for k in prange(nchunk):
+        _store_rows(k, starts, targets, src, par, correction, inv_w_dx, inv_r, acc, gravity,
+                    drho, dv, de, shift_sum, max_mu)
+
+
+@njit(cache=True, fastmath={"contract", "arcp"}, _nrt=False)
+def _chunk_rates(k, starts, targets, target_of, offsets, neighbours, src, par, correction,
+                 source_correction, inv_w_dx, inv_r, acc):
+    """The pairs of chunk k, each from its smaller target index, into the rows ``acc``."""
+    for t in range(starts[k], starts[k + 1]):
+        own = fluid_particle(src, targets[t], matrix9(correction, t), inv_w_dx[t], inv_r[t])
+        sums = NO_RATES
+        mu_max = 0.0
+        for s in range(offsets[t], offsets[t + 1]):
+            j = neighbours[s]
+            tj = target_of[j]
+            if tj >= 0 and tj <= t:
+                continue        # visited from tj (or the particle itself)
+            both = tj >= 0
+            if both:
+                l_matrices, l_row, use_l = correction, tj, True
+            else:
+                l_matrices, l_row, use_l = source_correction, j, par.corrected_force
+            dx, r2, h_ab, w, f = pair_geometry(own.x, own.h, src.x, src.h, j, par.dim)
+            if f == 0.0:
+                continue
+            pair = fluid_pair(own, src, j, dx, r2, h_ab, w, f, l_matrices, l_row, use_l, par)
+            sums = add_rates(sums, own_rates(pair, own, src, j, par))
+            mu_max = max(mu_max, -pair.mu)
+            if both:
+                add_rates_to_row(acc, tj, other_rates(pair, own, src, j, inv_w_dx[tj], inv_r[tj],
+                                                      par), -pair.mu, par)
+        add_rates_to_row(acc, t, sums, mu_max, par)
+
+
+@njit(cache=True, fastmath={"contract", "arcp"}, _nrt=False)
+def _store_rows(k, starts, targets, src, par, correction, inv_w_dx, inv_r, acc, gravity, drho,
+                dv, de, shift_sum, max_mu):
+    """The rates of chunk k's targets from their rows of the pair-once sums."""
+    for t in range(starts[k], starts[k + 1]):
+        own = fluid_particle(src, targets[t], matrix9(correction, t), inv_w_dx[t], inv_r[t])
+        store_rates(t, own, rates_of_row(acc, t, par), acc[t, MU], gravity, par, drho, dv, de,
+                    shift_sum, max_mu)

@@ -18,7 +18,11 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .kernels import kernel_and_gradient_factor, kernel_value
+from .kernels import kernel_value
+from .pair_terms import (NO_RENORMALISATION, RENORMALISATION_COLUMNS,
+                         add_renormalisation_to_row, add_scaled_renormalisation, dot, matrix9,
+                         minus, pair_geometry, pair_kernel, renormalisation_of_row, renormalisation_pair,
+                         renormalisation_particle, row3, times)
 
 # L falls back to the identity where the smallest eigenvalue of sym(M) is below this:
 # particles whose neighbours do not span the space (a splash, a single-row film, a pair).
@@ -81,16 +85,11 @@ def min_eigenvalue_sym3(a00, a11, a22, a01, a02, a12):
 def pair_gradient(x, i, j, h, volume, dim):
     """(x_i - x_j) components and V_j (dW/dr)/r at h_ij = (h_i + h_j)/2; the factor is
     zero for i = j, so grad_i W_ij V_j = factor * (x_i - x_j) for every pair."""
-    dx0 = x[i, 0] - x[j, 0]
-    dx1 = x[i, 1] - x[j, 1]
-    dx2 = x[i, 2] - x[j, 2]
-    r = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
-    if r == 0.0:
-        return dx0, dx1, dx2, 0.0
-    return dx0, dx1, dx2, kernel_and_gradient_factor(r, 2.0 / (h[i] + h[j]), dim)[1] * volume[j]
+    dx = minus(row3(x, i), row3(x, j))
+    return dx[0], dx[1], dx[2], pair_kernel(dx, h[i], h[j], dim)[3] * volume[j]
 
 
-@njit(cache=True, parallel=True, fastmath={"contract", "arcp"})
+@njit(cache=True, parallel=True)
 def renormalised_gradients(targets, offsets, neighbours, x, volume, h, dim, material,
                            field_a, field_b, want_b, correction, indicator, grad_a, grad_b,
                            vector, want_div, divergence):
@@ -105,235 +104,121 @@ def renormalised_gradients(targets, offsets, neighbours, x, volume, h, dim, mate
 
     L_i multiplies the finished sums, so the matrix and the gradient sums share the pass
     (the divergence as the contraction of L_i with sum_j (u_j - u_i) (x) grad_i W_ij V_j).
+    Each target sums its own list; the pair terms are those of ``pair_terms``, as in
+    ``renormalised_gradients_pairs``.
     """
     for t in prange(targets.shape[0]):
-        i = targets[t]
-        m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
-        sa0 = sa1 = sa2 = sb0 = sb1 = sb2 = 0.0
-        u00 = u01 = u02 = u10 = u11 = u12 = u20 = u21 = u22 = 0.0
-        mi = material[i]
-        fai = field_a[i]
-        fbi = field_b[i]
-        for s in range(offsets[t], offsets[t + 1]):
-            j = neighbours[s]
-            dx0, dx1, dx2, f = pair_gradient(x, i, j, h, volume, dim)
-            if f == 0.0:
-                continue
-            g0 = f * dx0
-            g1 = f * dx1
-            g2 = f * dx2
-            # M = sum V_j grad_i W_ij (x) (x_j - x_i), with x_j - x_i = -dx
-            m00 -= g0 * dx0
-            m01 -= g0 * dx1
-            m02 -= g0 * dx2
-            m10 -= g1 * dx0
-            m11 -= g1 * dx1
-            m12 -= g1 * dx2
-            m20 -= g2 * dx0
-            m21 -= g2 * dx1
-            m22 -= g2 * dx2
-            if material[j] == mi:
-                da = field_a[j] - fai
-                sa0 += da * g0
-                sa1 += da * g1
-                sa2 += da * g2
-            if want_b:
-                db = field_b[j] - fbi
-                sb0 += db * g0
-                sb1 += db * g1
-                sb2 += db * g2
-            if want_div:
-                du0 = vector[j, 0] - vector[i, 0]
-                du1 = vector[j, 1] - vector[i, 1]
-                du2 = vector[j, 2] - vector[i, 2]
-                u00 += du0 * g0
-                u01 += du0 * g1
-                u02 += du0 * g2
-                u10 += du1 * g0
-                u11 += du1 * g1
-                u12 += du1 * g2
-                u20 += du2 * g0
-                u21 += du2 * g1
-                u22 += du2 * g2
-        finish_renormalisation(t, m00, m01, m02, m10, m11, m12, m20, m21, m22, sa0, sa1, sa2,
-                               sb0, sb1, sb2, u00, u01, u02, u10, u11, u12, u20, u21, u22, dim,
-                               correction, indicator, grad_a, grad_b, want_div, divergence)
+        _target_renormalisation(t, targets, offsets, neighbours, x, volume, h, dim, material,
+                                field_a, field_b, want_b, correction, indicator, grad_a,
+                                grad_b, vector, want_div, divergence)
 
 
-@njit(cache=True)
-def finish_renormalisation(t, m00, m01, m02, m10, m11, m12, m20, m21, m22, sa0, sa1, sa2,
-                           sb0, sb1, sb2, u00, u01, u02, u10, u11, u12, u20, u21, u22, dim,
-                           correction, indicator, grad_a, grad_b, want_div, divergence):
-    """From target t's sums (M; the two gradient sums; the velocity-gradient sum U) to
-    lambda_t (of the symmetric part of M), L_t = M^-1, the corrected gradients and the
-    divergence."""
+# The loop bodies are plain (not parallel) functions called from the parallel loops (the
+# terms inline into them, out of sight of the parallel passes' array analysis, which takes
+# tuples for array shapes); they allocate nothing and run without the runtime's reference
+# counting (``equations``)
+@njit(cache=True, fastmath={"contract", "arcp"}, _nrt=False)
+def _target_renormalisation(t, targets, offsets, neighbours, x, volume, h, dim, material,
+                            field_a, field_b, want_b, correction, indicator, grad_a, grad_b,
+                            vector, want_div, divergence):
+    """Target t's sums from its own list, finished."""
+    own = renormalisation_particle(x, h, material, field_a, field_b, vector, targets[t])
+    sums = NO_RENORMALISATION
+    for s in range(offsets[t], offsets[t + 1]):
+        j = neighbours[s]
+        dx, _, _, _, f = pair_geometry(own.x, own.h, x, h, j, dim)
+        if f != 0.0:
+            terms = renormalisation_pair(own, dx, f, material, field_a, field_b, vector, j,
+                                         want_b, want_div)
+            sums = add_scaled_renormalisation(sums, volume[j], terms, want_b, want_div)
+    finish_renormalisation(t, sums, dim, correction, indicator, grad_a, grad_b, want_div,
+                           divergence)
+
+
+@njit(cache=True, inline="always")
+def finish_renormalisation(t, sums, dim, correction, indicator, grad_a, grad_b, want_div,
+                           divergence):
+    """From target t's ``pair_terms.RenormalisationSums`` (M by its diagonal and upper
+    entries; the two gradient sums; the velocity-gradient sum U by rows) to lambda_t (of
+    M, symmetric), L_t = M^-1, the corrected gradients and the divergence."""
+    m00, m11, m22 = sums.m_diagonal
+    m01, m02, m12 = sums.m_upper
     if dim < 3:
         m22 = 1.0
     if dim < 2:
         m11 = 1.0
-    indicator[t] = min_eigenvalue_sym3(m00, m11, m22, 0.5 * (m01 + m10), 0.5 * (m02 + m20),
-                                       0.5 * (m12 + m21))
+    indicator[t] = min_eigenvalue_sym3(m00, m11, m22, m01, m02, m12)
     l = correction[t]
-    det = inverse3_entries(m00, m01, m02, m10, m11, m12, m20, m21, m22, l)
+    det = inverse3_entries(m00, m01, m02, m01, m11, m12, m02, m12, m22, l)
     if det <= 0.0 or indicator[t] < MIN_EIGENVALUE_RENORMALISATION:
         for a in range(3):
             for b in range(3):
                 l[a, b] = 1.0 if a == b else 0.0
+    l9 = matrix9(correction, t)
+    ga = times(l9, sums.grad_a)
+    gb = times(l9, sums.grad_b)
     for a in range(3):
-        grad_a[t, a] = l[a, 0] * sa0 + l[a, 1] * sa1 + l[a, 2] * sa2
-        grad_b[t, a] = l[a, 0] * sb0 + l[a, 1] * sb1 + l[a, 2] * sb2
+        grad_a[t, a] = ga[a]
+        grad_b[t, a] = gb[a]
     if want_div:
         # sum_ab (u_j - u_i)_a L_ab grad_b = sum_ab L_ab U_ab
-        divergence[t] = (l[0, 0] * u00 + l[0, 1] * u01 + l[0, 2] * u02
-                         + l[1, 0] * u10 + l[1, 1] * u11 + l[1, 2] * u12
-                         + l[2, 0] * u20 + l[2, 1] * u21 + l[2, 2] * u22)
+        divergence[t] = (dot(row3(l, 0), sums.u0) + dot(row3(l, 1), sums.u1)
+                         + dot(row3(l, 2), sums.u2))
 
 
-# the columns of a target's sums in renormalised_gradients_pairs
-_M, _SA, _SB, _U, _NSUM = 0, 6, 9, 12, 21
-
-
-@njit(cache=True, parallel=True, fastmath={"contract", "arcp"})
+@njit(cache=True, parallel=True)
 def renormalised_gradients_pairs(targets, target_of, starts, offsets, neighbours, x, volume, h,
                                  dim, material, field_a, field_b, want_b, correction,
                                  indicator, grad_a, grad_b, vector, want_div, divergence):
     """``renormalised_gradients`` (same arguments and outputs, plus ``target_of`` and the
     chunks ``starts`` of ``neighbours.pair_chunks``) with each pair of targets visited
     once, from the smaller target index.  Every sum is of a pair quantity that is the same
-    seen from either particle, times the other particle's volume: with g = grad_i W_ij
-    and dx = x_i - x_j (both reversed seen from j), -g (x) dx for M, (f_j - f_i) g for the
-    gradients and (u_j - u_i) (x) g for U.  The even chunks run in parallel, then the odd
-    ones (``equations.fluid_rates_pairs`` explains why that has no races and sums in the
-    same order on any thread count)."""
-    nt = targets.shape[0]
+    seen from either particle (``pair_terms.renormalisation_pair``), times the other
+    particle's volume.  The even chunks run in parallel, then the odd ones
+    (``equations.fluid_rates_pairs`` explains why that has no races and sums in the same
+    order on any thread count)."""
     nchunk = starts.shape[0] - 1
-    acc = np.zeros((nt, _NSUM))
+    acc = np.zeros((targets.shape[0], RENORMALISATION_COLUMNS))
     for phase in range(2):
         for kk in prange((nchunk - phase + 1) // 2):
-            k = 2 * kk + phase
-            for t in range(starts[k], starts[k + 1]):
-                i = targets[t]
-                xi0 = x[i, 0]
-                xi1 = x[i, 1]
-                xi2 = x[i, 2]
-                hi = h[i]
-                voli = volume[i]
-                mi = material[i]
-                fai = field_a[i]
-                fbi = field_b[i]
-                vi0 = vector[i, 0]
-                vi1 = vector[i, 1]
-                vi2 = vector[i, 2]
-                m00 = m01 = m02 = m11 = m12 = m22 = 0.0
-                sa0 = sa1 = sa2 = sb0 = sb1 = sb2 = 0.0
-                u00 = u01 = u02 = u10 = u11 = u12 = u20 = u21 = u22 = 0.0
-                for s in range(offsets[t], offsets[t + 1]):
-                    j = neighbours[s]
-                    tj = target_of[j]
-                    if tj >= 0 and tj <= t:
-                        continue        # visited from tj (or the particle itself)
-                    dx0 = xi0 - x[j, 0]
-                    dx1 = xi1 - x[j, 1]
-                    dx2 = xi2 - x[j, 2]
-                    r2 = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
-                    if r2 == 0.0:
-                        continue
-                    f = kernel_and_gradient_factor(math.sqrt(r2), 2.0 / (hi + h[j]), dim)[1]
-                    if f == 0.0:
-                        continue
-                    both = tj >= 0
-                    volj = volume[j]
-                    g0 = f * dx0
-                    g1 = f * dx1
-                    g2 = f * dx2
-                    p00 = -g0 * dx0
-                    p01 = -g0 * dx1
-                    p02 = -g0 * dx2
-                    p11 = -g1 * dx1
-                    p12 = -g1 * dx2
-                    p22 = -g2 * dx2
-                    m00 += p00 * volj
-                    m01 += p01 * volj
-                    m02 += p02 * volj
-                    m11 += p11 * volj
-                    m12 += p12 * volj
-                    m22 += p22 * volj
-                    if both:
-                        acc[tj, _M] += p00 * voli
-                        acc[tj, _M + 1] += p01 * voli
-                        acc[tj, _M + 2] += p02 * voli
-                        acc[tj, _M + 3] += p11 * voli
-                        acc[tj, _M + 4] += p12 * voli
-                        acc[tj, _M + 5] += p22 * voli
-                    if material[j] == mi:
-                        da = field_a[j] - fai
-                        sa0 += da * g0 * volj
-                        sa1 += da * g1 * volj
-                        sa2 += da * g2 * volj
-                        if both:
-                            acc[tj, _SA] += da * g0 * voli
-                            acc[tj, _SA + 1] += da * g1 * voli
-                            acc[tj, _SA + 2] += da * g2 * voli
-                    if want_b:
-                        db = field_b[j] - fbi
-                        sb0 += db * g0 * volj
-                        sb1 += db * g1 * volj
-                        sb2 += db * g2 * volj
-                        if both:
-                            acc[tj, _SB] += db * g0 * voli
-                            acc[tj, _SB + 1] += db * g1 * voli
-                            acc[tj, _SB + 2] += db * g2 * voli
-                    if want_div:
-                        du0 = vector[j, 0] - vi0
-                        du1 = vector[j, 1] - vi1
-                        du2 = vector[j, 2] - vi2
-                        u00 += du0 * g0 * volj
-                        u01 += du0 * g1 * volj
-                        u02 += du0 * g2 * volj
-                        u10 += du1 * g0 * volj
-                        u11 += du1 * g1 * volj
-                        u12 += du1 * g2 * volj
-                        u20 += du2 * g0 * volj
-                        u21 += du2 * g1 * volj
-                        u22 += du2 * g2 * volj
-                        if both:
-                            acc[tj, _U] += du0 * g0 * voli
-                            acc[tj, _U + 1] += du0 * g1 * voli
-                            acc[tj, _U + 2] += du0 * g2 * voli
-                            acc[tj, _U + 3] += du1 * g0 * voli
-                            acc[tj, _U + 4] += du1 * g1 * voli
-                            acc[tj, _U + 5] += du1 * g2 * voli
-                            acc[tj, _U + 6] += du2 * g0 * voli
-                            acc[tj, _U + 7] += du2 * g1 * voli
-                            acc[tj, _U + 8] += du2 * g2 * voli
-                acc[t, _M] += m00
-                acc[t, _M + 1] += m01
-                acc[t, _M + 2] += m02
-                acc[t, _M + 3] += m11
-                acc[t, _M + 4] += m12
-                acc[t, _M + 5] += m22
-                acc[t, _SA] += sa0
-                acc[t, _SA + 1] += sa1
-                acc[t, _SA + 2] += sa2
-                acc[t, _SB] += sb0
-                acc[t, _SB + 1] += sb1
-                acc[t, _SB + 2] += sb2
-                acc[t, _U] += u00
-                acc[t, _U + 1] += u01
-                acc[t, _U + 2] += u02
-                acc[t, _U + 3] += u10
-                acc[t, _U + 4] += u11
-                acc[t, _U + 5] += u12
-                acc[t, _U + 6] += u20
-                acc[t, _U + 7] += u21
-                acc[t, _U + 8] += u22
-    for t in prange(nt):
-        a = acc[t]
-        # M = -sum V_j f dx (x) dx is symmetric: one sum per entry pair
-        finish_renormalisation(t, a[_M], a[_M + 1], a[_M + 2], a[_M + 1], a[_M + 3], a[_M + 4],
-                               a[_M + 2], a[_M + 4], a[_M + 5], a[_SA], a[_SA + 1], a[_SA + 2], a[_SB], a[_SB + 1], a[_SB + 2],
-                               a[_U], a[_U + 1], a[_U + 2], a[_U + 3], a[_U + 4], a[_U + 5],
-                               a[_U + 6], a[_U + 7], a[_U + 8], dim, correction, indicator,
+            _chunk_renormalisation(2 * kk + phase, starts, targets, target_of, offsets,
+                                   neighbours, x, volume, h, dim, material, field_a, field_b,
+                                   want_b, vector, want_div, acc)
+    for k in prange(nchunk):
+        _finish_chunk(k, starts, acc, dim, correction, indicator, grad_a, grad_b, want_div,
+                      divergence)
+
+
+@njit(cache=True, fastmath={"contract", "arcp"}, _nrt=False)
+def _chunk_renormalisation(k, starts, targets, target_of, offsets, neighbours, x, volume, h,
+                           dim, material, field_a, field_b, want_b, vector, want_div, acc):
+    """The pairs of chunk k, each from its smaller target index, into the rows ``acc``."""
+    for t in range(starts[k], starts[k + 1]):
+        i = targets[t]
+        own = renormalisation_particle(x, h, material, field_a, field_b, vector, i)
+        volume_i = volume[i]
+        sums = NO_RENORMALISATION
+        for s in range(offsets[t], offsets[t + 1]):
+            j = neighbours[s]
+            tj = target_of[j]
+            if tj >= 0 and tj <= t:
+                continue        # visited from tj (or the particle itself)
+            dx, _, _, _, f = pair_geometry(own.x, own.h, x, h, j, dim)
+            if f == 0.0:
+                continue
+            terms = renormalisation_pair(own, dx, f, material, field_a, field_b, vector, j,
+                                         want_b, want_div)
+            sums = add_scaled_renormalisation(sums, volume[j], terms, want_b, want_div)
+            if tj >= 0:
+                add_renormalisation_to_row(acc, tj, volume_i, terms, want_b, want_div)
+        add_renormalisation_to_row(acc, t, 1.0, sums, want_b, want_div)
+
+
+@njit(cache=True, _nrt=False)
+def _finish_chunk(k, starts, acc, dim, correction, indicator, grad_a, grad_b, want_div,
+                  divergence):
+    for t in range(starts[k], starts[k + 1]):
+        finish_renormalisation(t, renormalisation_of_row(acc, t), dim, correction, indicator,
                                grad_a, grad_b, want_div, divergence)
 
 

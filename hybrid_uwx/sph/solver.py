@@ -10,8 +10,7 @@ One evaluation of the right-hand side (``_evaluate``):
   4. renormalisation matrices and the free-surface indicator (``operators``, each pair
      visited once: ``renormalised_gradients_pairs``);
   5. renormalised density gradient and indicator gradient;
-  6. the pair loop of ``equations.fluid_rates_pairs`` (each pair once; in (r, z)
-     ``equations.fluid_rates``, per target).
+  6. the pair loop of ``equations.fluid_rates_pairs`` (each pair once, in (r, z) too).
 
 Time integration: a two-stage, second-order, symplectic predictor-corrector (the
 Stormer-Verlet scheme as used by DualSPHysics; Monaghan 2005 for SPH):
@@ -75,7 +74,7 @@ import numpy as np
 from ..eos.core import pressure as eos_pressure, pressure_and_sound_speed
 from . import axisymmetric, far_field, operators, shifting, step_kernels
 from .adaptive_search import find_neighbours_adaptive
-from .equations import fluid_rates, fluid_rates_pairs, inverse_kernel_values
+from .equations import fluid_rates_pairs, inverse_kernel_values
 from .kernels import SUPPORT
 from .neighbours import build_images, find_neighbours, pair_chunks, spatial_order
 from .state import FLUID, WALL, ParticleState
@@ -441,7 +440,7 @@ class SPHSolver:
         LAM = extend(self._indicator)
         bulk = cfg.viscosity_form == "bulk"
         div = np.empty(nf)
-        # the pair loops visit each pair of fluid particles once (but the (r, z) rates)
+        # the pair loops visit each pair of fluid particles once
         target_of = np.full(X.shape[0], -1, dtype=np.int64)
         target_of[targets] = np.arange(nf)
         chunks = pair_chunks(fo, neighbours, target_of)
@@ -476,19 +475,12 @@ class SPHSolver:
                                                          mirror3, h, X, volume, H, kind)
         else:
             source_correction = np.zeros((1, 3, 3))
-        if cfg.axisymmetric:
-            fluid_rates(targets, fo, neighbours, X, V3, RHO, visc_mass, volume, P, C, H,
-                        material, kind, correction, source_correction, cfg.corrected_force,
-                        GRAD, own_gradient, dim, alpha_pairs, beta_pairs, cfg.delta,
-                        self._gravity, spacing, cfg.shift_r, want_shift, cfg.axisymmetric,
-                        cfg.axis_floor, drho, dv, de, shift_sum, max_mu)
-        else:
-            fluid_rates_pairs(targets, target_of, chunks, fo, neighbours, X, V3, RHO, 1.0 / RHO,
-                              visc_mass, volume, P, C, H, material, correction,
-                              source_correction, cfg.corrected_force,
-                              GRAD, own_gradient, dim, alpha_pairs, beta_pairs, cfg.delta,
-                              self._gravity, inverse_kernel_values(spacing, h[sel], dim),
-                              cfg.shift_r, want_shift, drho, dv, de, shift_sum, max_mu)
+        fluid_rates_pairs(targets, target_of, chunks, fo, neighbours, X, V3, RHO, 1.0 / RHO,
+                          visc_mass, volume, P, C, H, material, correction, source_correction,
+                          cfg.corrected_force, GRAD, own_gradient, dim, alpha_pairs, beta_pairs,
+                          cfg.delta, self._gravity, inverse_kernel_values(spacing, h[sel], dim),
+                          cfg.shift_r, want_shift, cfg.axisymmetric, cfg.axis_floor, drho, dv,
+                          de, shift_sum, max_mu)
         if cfg.sponge_width > 0.0:
             self._sponge(x3, v3, rho, e, drho, dv, de)
         if bulk_mu is not None:
