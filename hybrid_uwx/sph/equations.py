@@ -1,4 +1,4 @@
-"""The delta-SPH right-hand side: continuity, momentum, energy (one numba pair loop).
+"""The delta-SPH right-hand side: continuity, momentum, energy (numba pair loops).
 
 For each fluid particle i, with V_j = m_j / rho_j, grad_i W_ij the kernel gradient at the
 symmetric smoothing length h_ij = (h_i + h_j)/2 and L_i the renormalisation matrix:
@@ -49,6 +49,11 @@ pair pass; it is summed only when ``want_shift`` is set.
 
 Every pair contribution is computed from (x_i - x_j), which is exactly antisymmetric, so
 the momentum sum over all particles cancels to round-off.
+
+Each of these pair terms is one function of ``pair_terms``; this module holds the two
+traversals that sum them: ``fluid_rates`` (each target sums its own list) and
+``fluid_rates_pairs`` (each pair of targets once, added to both: the solver's, in
+Cartesian and (r, z) runs; ``tests/test_pair_once.py`` checks the two against each other).
 """
 import numpy as np
 from numba import njit, prange
@@ -56,7 +61,8 @@ from numba import njit, prange
 from .kernels import kernel_value
 from .pair_terms import (MU, NO_RATES, FluidSources, RateParameters, add_rates,
                          add_rates_to_row, fluid_pair, fluid_particle, inverse_radius,
-                         matrix9, other_rates, own_rates, pair_geometry, rate_columns, rates_of_row, store_rates)
+                         matrix9, other_rates, own_rates, pair_geometry, rate_columns,
+                         rates_of_row, store_rates)
 
 
 @njit(cache=True, parallel=True)
@@ -85,7 +91,9 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, inv_rho, mass, volume, 
 
 # The loop bodies are plain (not parallel) functions called from the parallel loops: the
 # terms inline into them, out of sight of the parallel passes' array analysis (which takes
-# tuples for array shapes)
+# tuples for array shapes).  They allocate nothing and run without the runtime's reference
+# counting (``_nrt=False``), which would otherwise count every array handed to a term
+# inside a tuple on every pair (measured: the loop at half speed)
 @njit(cache=True, fastmath={"contract", "arcp"}, _nrt=False)
 def _target_rates(t, targets, offsets, neighbours, src, par, correction, source_correction,
                   inv_w_dx, gravity, drho, dv, de, shift_sum, max_mu):
@@ -192,8 +200,8 @@ def _chunk_rates(k, starts, targets, target_of, offsets, neighbours, src, par, c
             sums = add_rates(sums, own_rates(pair, own, src, j, par))
             mu_max = max(mu_max, -pair.mu)
             if both:
-                add_rates_to_row(acc, tj, other_rates(pair, own, src, j, inv_w_dx[tj], inv_r[tj],
-                                                      par), -pair.mu, par)
+                rates_j = other_rates(pair, own, src, j, inv_w_dx[tj], inv_r[tj], par)
+                add_rates_to_row(acc, tj, rates_j, -pair.mu, par)
         add_rates_to_row(acc, t, sums, mu_max, par)
 
 

@@ -9,7 +9,8 @@ Positions and vectors are stored with three components; unused dimensions are ze
 M's unused diagonal entries are set to one, so one code serves 1D, 2D and 3D.
 ``renormalised_gradients`` sums each target's own list; ``renormalised_gradients_pairs``
 gives the same sums visiting each pair of targets once (the solver's;
-``tests/test_pair_once.py`` checks the two against each other).
+``tests/test_pair_once.py`` checks the two against each other); both sum the pair terms of
+``pair_terms``.
 The free-surface indicator lambda_i is the smallest eigenvalue of the symmetric part of M_i
 (Marrone et al. 2010): about 1 inside the fluid, about 0.5 on a free surface.
 """
@@ -21,8 +22,8 @@ from numba import njit, prange
 from .kernels import kernel_value
 from .pair_terms import (NO_RENORMALISATION, RENORMALISATION_COLUMNS,
                          add_renormalisation_to_row, add_scaled_renormalisation, dot, matrix9,
-                         minus, pair_geometry, pair_kernel, renormalisation_of_row, renormalisation_pair,
-                         renormalisation_particle, row3, times)
+                         minus, pair_geometry, pair_kernel, renormalisation_of_row,
+                         renormalisation_pair, renormalisation_particle, row3, times)
 
 # L falls back to the identity where the smallest eigenvalue of sym(M) is below this:
 # particles whose neighbours do not span the space (a splash, a single-row film, a pair).

@@ -285,10 +285,10 @@ def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, p_own, p_oth
                par):
     """Particle a's ``Rates`` from the pair (a, b): g, du, L_a g, L_b g and the delta-SPH
     term seen from a, the other terms from ``pair`` (symmetric); r_a, |r_b| and the
-    floored 1/r_a in (r, z).  Continuity: rho_a (u_ab . L_a g) V_b (minus rho_a times
-    the corrected divergence term) and the delta-SPH term times V_b; momentum and energy: the pressure
-    force (standard, ring or corrected) and the Monaghan viscosity with their work;
-    shifting: the delta+ sum."""
+    floored 1/r_a in (r, z).  Continuity: rho_a (u_ab . L_a g) V_b (-rho_a times the
+    corrected divergence term) and the delta-SPH term times V_b; momentum and energy: the
+    pressure force (standard, ring or corrected) and the Monaghan viscosity with their
+    work; shifting: the delta+ sum."""
     weight = 1.0
     geometric = 1.0
     hoop = (0.0, 0.0)
@@ -322,8 +322,8 @@ def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, p_own, p_oth
 def own_rates(pair, own, src, j, par):
     """The target's rates from its pair with source j."""
     return side_rates(pair, pair.g, pair.du, pair.l_own_g, pair.l_other_g, pair.diffusion,
-                      own.rho, own.p, src.p[j], own.inv_rho, src.volume[j], src.mass[j], own.x[0],
-                      abs(src.x[j, 0]), own.inv_r, own.inv_w_dx, par)
+                      own.rho, own.p, src.p[j], own.inv_rho, src.volume[j], src.mass[j],
+                      own.x[0], abs(src.x[j, 0]), own.inv_r, own.inv_w_dx, par)
 
 
 @njit(inline="always")
@@ -382,12 +382,13 @@ def rates_of_row(acc, row, par):
 
 @njit(inline="always")
 def store_rates(t, own, sums, mu_max, gravity, par, drho, dv, de, shift_sum, max_mu):
-    """Target t's rates from its sums: drho, dv = force + g, de = work; in (r, z) the hoop terms (``sph.axisymmetric``): the hoop force
-    e_r p/(rho r) S and its work, S = e_r . L sum_j (|r_j| - r) grad W A_j with the
-    corrected force (1 away from the axis), the radial hoop sum with the ring force (whose
-    work is then -(p/rho)(flow + S u_r/r): the divergence that pairs with the variational
-    forces), and u_r/r in the continuity (the corrected meridian divergence plus u_r/r,
-    exact for a linear velocity field)."""
+    """Target t's rates from its sums: drho, dv = force + g, de = work; in (r, z) the hoop
+    terms (``sph.axisymmetric``): the hoop force e_r p/(rho r) S and its work, with
+    S = e_r . L sum_j (|r_j| - r) grad W A_j under the corrected force (1 away from the
+    axis) and the radial hoop sum under the ring force (whose work is then
+    -(p/rho)(flow + S u_r/r): the divergence that pairs with the variational forces), and
+    -rho u_r/r in the continuity (the corrected meridian divergence plus u_r/r, exact for
+    a linear velocity field)."""
     a0, a1, a2 = sums.force
     work = sums.work
     density_rate = sums.drho
@@ -440,8 +441,9 @@ def renormalisation_particle(x, h, material, field_a, field_b, vector, i):
 def renormalisation_pair(own, dx, f, material, field_a, field_b, vector, j, want_b,
                          want_div):
     """The pair's terms of the target ``own`` and source j, in reach (dx and f from
-    ``pair_geometry``), without the volume: -g (x) dx for M, (f_j - f_i) g for the gradients (field_a over same-material
-    pairs only, the delta-SPH density gradient), (u_j - u_i) (x) g for U, with
+    ``pair_geometry``), without the volume: -g (x) dx for M, (f_j - f_i) g for the
+    gradients (field_a over same-material pairs only, the delta-SPH density gradient),
+    (u_j - u_i) (x) g for U, with
     g = grad_i W_ij, dx = x_i - x_j.  Each is the same seen from j (g, dx and the
     differences all change sign), so both particles add it, times the other's volume."""
     g = scaled(f, dx)
