@@ -15,7 +15,7 @@ symmetric smoothing length h_ij = (h_i + h_j)/2 and L_i the renormalisation matr
   Why: across a material interface the density jumps at equal pressure (TNT products at
   1630 kg/m^3 against water at 1000, and any ratio later), so psi_ij would be a large
   spurious "gradient" driving mass from the dense to the light side: it would change
-  both materials' pressures, smear the interface, and move mass between EOSs (physics.md
+  both materials' pressures, smear the interface, and move mass between EOSs (docs/theory.md
   3.3, multiphase practice).  The term exists to damp high-frequency noise within one
   continuum, which needs no cross-material pairs; c_ij = (c_i + c_j)/2 is the local sound
   speed (compressible multiphase practice) so the term scales with each material's own

@@ -1,6 +1,6 @@
 """Kernel-gradient correction and corrected operators (numba pair loops).
 
-Renormalisation (Bonet & Lok 1999; Randles & Libersky 1996), written as in physics.md 3.2:
+Renormalisation (Bonet & Lok 1999; Randles & Libersky 1996), written as in docs/theory.md:
 
     M_i = sum_j V_j grad_i W_ij (x) (x_j - x_i),   L_i = M_i^{-1}
     <grad f>_i = sum_j (f_j - f_i) L_i grad_i W_ij V_j      (exact for linear f)
@@ -19,7 +19,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .kernels import kernel_value
+
 from .pair_terms import (NO_RENORMALISATION, RENORMALISATION_COLUMNS,
                          add_renormalisation_to_row, add_scaled_renormalisation, dot, matrix9,
                          minus, pair_geometry, pair_kernel, renormalisation_of_row,
@@ -242,25 +242,3 @@ def corrected_divergence(targets, offsets, neighbours, x, volume, h, dim, correc
             acc += ((vector[j, 0] - vector[i, 0]) * g0 + (vector[j, 1] - vector[i, 1]) * g1
                     + (vector[j, 2] - vector[i, 2]) * g2)
         divergence[t] = acc
-
-
-@njit(cache=True, parallel=True)
-def shepard_interpolation(offsets, neighbours, points, point_h, x, volume, h, dim, include,
-                          field, out):
-    """Zeroth-order (Shepard) interpolation of ``field`` at ``points`` from the sources
-    flagged in ``include``; NaN where no source is in reach."""
-    for q in prange(points.shape[0]):
-        num = 0.0
-        den = 0.0
-        for s in range(offsets[q], offsets[q + 1]):
-            j = neighbours[s]
-            if not include[j]:
-                continue
-            dx0 = points[q, 0] - x[j, 0]
-            dx1 = points[q, 1] - x[j, 1]
-            dx2 = points[q, 2] - x[j, 2]
-            r = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
-            w = kernel_value(r, 0.5 * (point_h[q] + h[j]), dim) * volume[j]
-            num += w * field[j]
-            den += w
-        out[q] = num / den if den > 0.0 else np.nan

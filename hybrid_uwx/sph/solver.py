@@ -55,7 +55,7 @@ other); the delta-SPH diffusion and the density gradient it uses are same-materi
 
 Variable smoothing length (``variable_h``): Benz (1990), dh_i/dt = -(h_i/(d rho_i))
 drho_i/dt, integrated with the other variables by the step's scheme, the change per step
-capped at ``max_h_change`` (physics.md 3.5); the neighbour search uses each particle's
+capped at ``max_h_change`` (docs/theory.md); the neighbour search uses each particle's
 h.  In (r, z) h follows the volumetric density, h ~ rho^(-1/3).
 
 Coordinates: Cartesian (1D/2D/3D) or axisymmetric (``coordinates = "axisymmetric"``, 2D
