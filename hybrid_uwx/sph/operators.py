@@ -19,7 +19,6 @@ import math
 import numpy as np
 from numba import njit, prange
 
-
 from .pair_terms import (NO_RENORMALISATION, RENORMALISATION_COLUMNS,
                          add_renormalisation_to_row, add_scaled_renormalisation, dot, matrix9,
                          minus, pair_geometry, pair_kernel, renormalisation_of_row,
