@@ -2,10 +2,11 @@
 
 2D: ideal-gas four-quadrant Riemann problem (Lax & Liu 1998 configuration 3 states) on
 1000 x 1000 cells; 3D: the same states split in octants on 150^3 cells.  MUSCL-MC +
-HLLC, second order, both time schemes (unsplit SSP-RK2 and split MUSCL-Hancock), with
-characteristic and componentwise (primitive) limiting.  Runs with 1 thread and all threads
+HLLC, second order, both time schemes (unsplit SSP-RK2 and split MUSCL-Hancock), and
+WENO5-Z with SSP-RK3 (scheme name "weno5-rk3"), with characteristic and componentwise
+(primitive) limiting.  Runs with 1 thread and all threads
 (numba.set_num_threads), timing each step including its ``stable_dt``.
-Usage: python bench/fv_throughput.py [--steps N] [--small] [--schemes rk2,hancock]
+Usage: python bench/fv_throughput.py [--steps N] [--small] [--schemes rk2,hancock,weno5-rk3]
 """
 import argparse
 import os
@@ -18,7 +19,7 @@ from hybrid_uwx.eos import IDEAL_GAS, ideal_gas_params
 from hybrid_uwx.fv import Boundary, FVSolver, box_mesh
 
 
-def quadrant_solver(n, ndim, characteristic=True, time_scheme="rk2"):
+def quadrant_solver(n, ndim, characteristic=True, time_scheme="rk2", limiter="mc"):
     mesh = box_mesh([(0.0, 1.0)] * ndim, [n] * ndim)
     pos = mesh.cell_positions()
     hi_x = pos[:, 0] > 0.5
@@ -30,7 +31,8 @@ def quadrant_solver(n, ndim, characteristic=True, time_scheme="rk2"):
     vel[:, 1] = np.where(hi_x & ~hi_y, 1.206, np.where(~hi_x & ~hi_y, 1.206, 0.0))
     bcs = {(a, s): Boundary("outflow") for a in range(ndim) for s in (0, 1)}
     return FVSolver(mesh, IDEAL_GAS, ideal_gas_params(1.4), rho, vel, p, boundaries=bcs,
-                    characteristic=characteristic, time_scheme=time_scheme)
+                    characteristic=characteristic, time_scheme=time_scheme,
+                    limiter=limiter)
 
 
 def measure(solver, steps):
@@ -57,7 +59,9 @@ def main():
     for n, ndim in sizes:
         for scheme in args.schemes.split(","):
             for lim in args.limiting.split(","):
-                solver = quadrant_solver(n, ndim, lim == "characteristic", scheme)
+                limiter, time_scheme = scheme.split("-") if "-" in scheme else ("mc", scheme)
+                solver = quadrant_solver(n, ndim, lim == "characteristic", time_scheme,
+                                         limiter)
                 for threads in sorted({1, all_threads}):
                     numba.set_num_threads(threads)
                     rate = measure(solver, args.steps)

@@ -257,9 +257,17 @@ def _conservation(d0, d1):
     mass = abs(d1["mass"] - d0["mass"]) / d0["mass"] if d0["mass"] else 0.0
     scale = max(abs(d0["energy"]), 1e-300)
     momentum = np.abs(np.array(d1["momentum"]) - np.array(d0["momentum"])).tolist()
-    return {"mass_rel_error": mass, "momentum_abs_change": momentum,
-            "energy_rel_error": abs(d1["energy"] - d0["energy"]) / scale,
-            "initial": d0, "final": d1}
+    out = {"mass_rel_error": mass, "momentum_abs_change": momentum,
+           "energy_rel_error": abs(d1["energy"] - d0["energy"]) / scale,
+           "initial": d0, "final": d1}
+    if "accounted_mass" in d0 and "accounted_mass" in d1:
+        # grids with open faces: the content plus what has left through them
+        out["accounted_mass_rel_error"] = (abs(d1["accounted_mass"] - d0["accounted_mass"])
+                                           / max(abs(d0["accounted_mass"]), 1e-300))
+        out["accounted_energy_rel_error"] = (
+            abs(d1["accounted_energy"] - d0["accounted_energy"])
+            / max(abs(d0["accounted_energy"]), 1e-300))
+    return out
 
 
 def _summary(solver, loop, info, record, out, gauges, head):

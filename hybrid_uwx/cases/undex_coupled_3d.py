@@ -121,9 +121,10 @@ def build_fv(case, mats, halves):
     if wall > 0.0:
         bcs[(2, 1)] = Boundary("wall")
     n = mesh.n_cells
+    limiter, scheme = case["fv_scheme"].split("-")
     solver = FVSolver(mesh, kind, params, np.full(n, rho_a), np.zeros((n, 3)),
-                      np.full(n, p_a), boundaries=bcs, cfl=case["fv_cfl"], limiter="mc",
-                      time_scheme="rk2", material=WATER)
+                      np.full(n, p_a), boundaries=bcs, cfl=case["fv_cfl"], limiter=limiter,
+                      time_scheme=scheme, material=WATER)
     return solver, (rho_a, e_a)
 
 

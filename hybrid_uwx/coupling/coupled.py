@@ -1,7 +1,7 @@
 """SPH near the charge, finite volumes outside: one solver over both (``core.protocol``).
 
-One coupled step of length dt (the FV step, ``stable_dt``), through the RK2 stages of the
-FV solver (``fv.solver.FVSolver``, time scheme "rk2"):
+One coupled step of length dt (the FV step, ``stable_dt``), through the RK stages of the
+FV solver (``fv.solver.FVSolver``, time scheme "rk2" or "rk3"):
 
 1. FV stage 1, U1 = U + dt L(U): its ghost cells (``band.Band``) hold the SPH values at
    t, written at the end of the previous step.
@@ -17,8 +17,10 @@ FV solver (``fv.solver.FVSolver``, time scheme "rk2"):
    on the lattice of the outer layer are created where the buffer has thinned (inflow),
    kinds follow the depth (fluid inside the buffer, buffer outside).
 4. The FV ghost cells of U1 take the SPH values at t + dt (linear MLS over the particles,
-   ``SPHSolver.sample``); FV stage 2 completes the step; the ghost cells of the new U
-   take the same values, and the buffer particles the new FV values.
+   ``SPHSolver.sample``); FV stage 2 completes the step ("rk3": its stage value, at
+   t + dt/2, takes the mean of the ghost values at t and t + dt, and stage 3 completes
+   it); the ghost cells of the new U take the values at t + dt, and the buffer particles
+   the new FV values.
 
 The FV scheme is the unsplit RK2: its stages have times, at which the ghost cells take
 the SPH values.  The split MUSCL-Hancock scheme (cheaper per cell and at twice the step in
@@ -34,8 +36,9 @@ the SPH step is the longer one, the SPH takes one sub-step per FV step.
 
 The exchange is not conservative (values are interpolated, fluxes are not matched):
 ``diagnostics`` reports the coupled totals over the partition at ``band.cut`` (SPH fluid
-particles below it, FV cells at or above it), so their drift in ``summary.json`` measures
-the defect.
+particles below it, FV cells at or above it) and, with the FV grid's time-integrated
+outflow through its outer faces added, the accounted totals, whose drift in
+``summary.json`` measures the defect.
 """
 import numpy as np
 from scipy.spatial import cKDTree
@@ -70,9 +73,10 @@ class CoupledSolver:
     """
 
     def __init__(self, sph, fv, band, water, spacing, sites, ambient, create_distance=0.8):
-        if fv.time_scheme != "rk2":
-            raise UserError("the coupled run needs the FV time scheme 'rk2' (its stages have "
-                            "times, at which the ghost cells take the SPH values)")
+        if fv.time_scheme not in ("rk2", "rk3"):
+            raise UserError("the coupled run needs the FV time scheme 'rk2' or 'rk3' (their "
+                            "stages have times, at which the ghost cells take the SPH "
+                            "values)")
         if sph.materials.kinds[water] != fv.kind or not np.array_equal(
                 sph.materials.params[water], fv.params):
             raise ValueError("the SPH water and the FV material must have the same EOS")
@@ -107,6 +111,8 @@ class CoupledSolver:
         self.created = 0
         self.deleted = 0
         self._ghost_values = None
+        self._ghost_start = None
+        self._stage = 0
         self._dt = None
         self._U_start = None
         # the previous step's start U and length: the buffers' values at t + dt come from
@@ -264,7 +270,17 @@ class CoupledSolver:
         self.created += len(rho)
 
     def _mid_stage(self, U1, t1):
-        """The FV solver's stage hook (module docstring, items 2 to 4)."""
+        """The FV solver's stage hook (module docstring, items 2 to 4); for "rk3" its second
+        call, at t + dt/2, gives the ghost cells the mean of the SPH values at t and
+        t + dt (second order in time, as the stage itself)."""
+        self._stage += 1
+        if self._stage == 2:
+            if self._ghost_values is not None and self._ghost_start is not None:
+                self._fill(U1, tuple(0.5 * (a + b) for a, b in
+                                     zip(self._ghost_start, self._ghost_values)))
+            else:
+                self._fill(U1, self._ghost_values)
+            return
         t0 = t1 - self._dt
         sph = self.sph
         self._t1 = t1
@@ -299,6 +315,8 @@ class CoupledSolver:
         self._problem = None
         self._dt = float(dt)
         self._U_start = fv.U.copy()
+        self._ghost_start = self._ghost_values
+        self._stage = 0
         fv.stage_hook = self._mid_stage
         try:
             fv.advance(dt)
@@ -409,9 +427,15 @@ class CoupledSolver:
         fv_energy = float(inner[fv.ndim + 1] @ w)
         if self.axisymmetric:
             sph_mom[0] = 0.0
-        return {"mass": sph_mass + fv_mass, "momentum": (sph_mom + fv_mom).tolist(),
-                "energy": sph_energy + fv_energy, "sph_mass": sph_mass, "fv_mass": fv_mass,
+        out_mass = float(fv.outflow[0])
+        out_energy = float(fv.outflow[fv.ndim + 1])
+        mass = sph_mass + fv_mass
+        energy = sph_energy + fv_energy
+        return {"mass": mass, "momentum": (sph_mom + fv_mom).tolist(),
+                "energy": energy, "sph_mass": sph_mass, "fv_mass": fv_mass,
                 "sph_energy": sph_energy, "fv_energy": fv_energy,
+                "outflow_mass": out_mass, "outflow_energy": out_energy,
+                "accounted_mass": mass + out_mass, "accounted_energy": energy + out_energy,
                 "particles_created": self.created, "particles_deleted": self.deleted,
                 "sph_steps": self.sph_steps}
 

@@ -111,13 +111,13 @@ def fv_line(profile, length, dx, cfl=0.5, limiter="mc", fv_scheme="rk2"):
 
 
 def coupled_line(profile, length, sph_radius, dx, band_width=12.0, fv_dx=None,
-                 h_over_dx=1.3, fv_scheme="rk2", **sph_options):
+                 h_over_dx=1.3, fv_scheme="rk2", limiter="mc", **sph_options):
     """SPH on [0, sph_radius), FV on [0, length] (inactive under the SPH), joined by a
     planar band of ``band_width`` SPH spacings."""
     fv_dx = fv_dx or dx
     kind, params, rho_a, e_a, c_a = water()
     sph = sph_line(profile, sph_radius, dx, h_over_dx=h_over_dx, **sph_options)
-    fv = fv_line(profile, length, fv_dx, fv_scheme=fv_scheme)
+    fv = fv_line(profile, length, fv_dx, fv_scheme=fv_scheme, limiter=limiter)
     band = make_band(np.zeros(3), sph_radius, band_width, dx, fv_dx, h_over_dx, axis=0)
     n_site = int(round(sph_radius / dx))
     sites = np.array([[(n_site - 0.5) * dx]])
@@ -142,7 +142,8 @@ def _probe_history(solver, probes, t_end):
 
 
 def band_crossing(wave, direction, amplitude, length_scale, dx=0.5e-3, band_width=12.0,
-                  length=0.3, sph_radius=0.1, alpha=0.3, beta=1.0, fv_scheme="rk2"):
+                  length=0.3, sph_radius=0.1, alpha=0.3, beta=1.0, fv_scheme="rk2",
+                  limiter="mc"):
     """A plane wave crossing the band from SPH to FV (``direction`` +1) or from FV to
     SPH (-1), against pure-SPH and pure-FV runs of the same profile and spacing.
 
@@ -159,8 +160,9 @@ def band_crossing(wave, direction, amplitude, length_scale, dx=0.5e-3, band_widt
     profile, behind, beyond, t_end = crossing_set_up(wave, direction, amplitude,
                                                      length_scale, probe_band)
     runs = {"coupled": coupled_line(profile, length, sph_radius, dx, band_width=band_width,
-                                    alpha=alpha, beta=beta, fv_scheme=fv_scheme),
-            "fv": fv_line(profile, length, dx, fv_scheme=fv_scheme),
+                                    alpha=alpha, beta=beta, fv_scheme=fv_scheme,
+                                    limiter=limiter),
+            "fv": fv_line(profile, length, dx, fv_scheme=fv_scheme, limiter=limiter),
             "sph": sph_line(profile, length, dx, alpha=alpha, beta=beta)}
     return crossing_figures(runs, np.array([behind, beyond, probe_band.cut]), t_end,
                             direction, amplitude)

@@ -62,7 +62,7 @@ def sph_disc(profile, radius, dx, geometry, h_over_dx=1.3, alpha=0.3, beta=1.0, 
     return SPHSolver(state, mats, cfg)
 
 
-def fv_grid(profile, length, dx, geometry, cfl=0.5, fv_scheme="rk2"):
+def fv_grid(profile, length, dx, geometry, cfl=0.5, fv_scheme="rk2", limiter="mc"):
     """Pure FV: the 1D spherical line [0, length] or the 2D square [0, length]^2."""
     kind, params, rho_a, e_a, c_a = water()
     n = int(round(length / dx))
@@ -80,16 +80,16 @@ def fv_grid(profile, length, dx, geometry, cfl=0.5, fv_scheme="rk2"):
     rho, u, e, p = profile_state(profile, distance)
     unit = centres[:, :mesh.ndim] / np.maximum(distance, 1e-300)[:, None]
     return FVSolver(mesh, kind, params, rho, u[:, None] * unit, p, boundaries=bcs, cfl=cfl,
-                    limiter="mc", time_scheme=fv_scheme)
+                    limiter=limiter, time_scheme=fv_scheme)
 
 
 def coupled_disc(profile, length, sph_radius, dx, geometry, band_width=12.0, h_over_dx=1.3,
-                 fv_scheme="rk2", **sph_options):
+                 fv_scheme="rk2", limiter="mc", **sph_options):
     """SPH on the quarter disc of ``sph_radius``, FV over the whole grid (inactive under
     the SPH), joined by a radial band of ``band_width`` SPH spacings."""
     kind, params, rho_a, e_a, c_a = water()
     sph = sph_disc(profile, sph_radius, dx, geometry, h_over_dx=h_over_dx, **sph_options)
-    fv = fv_grid(profile, length, dx, geometry, fv_scheme=fv_scheme)
+    fv = fv_grid(profile, length, dx, geometry, fv_scheme=fv_scheme, limiter=limiter)
     band = make_band(np.zeros(3), sph_radius, band_width, dx, dx, h_over_dx)
     x = _quarter_lattice(sph_radius, dx)
     sites = x[np.einsum("ij,ij->i", x, x) >= (sph_radius - dx) ** 2]
@@ -98,7 +98,7 @@ def coupled_disc(profile, length, sph_radius, dx, geometry, band_width=12.0, h_o
 
 def radial_crossing(geometry, wave, direction, amplitude, length_scale, dx=1.0e-3,
                     band_width=12.0, length=0.15, sph_radius=0.06, alpha=0.3, beta=1.0,
-                    fv_scheme="rk2"):
+                    fv_scheme="rk2", limiter="mc"):
     """``line.band_crossing`` for the radial band: outgoing (``direction`` +1, SPH to FV)
     or converging (-1, FV to SPH) waves, probes on the ray at ``PROBE_ANGLE``.
     ``reflected`` is the wave sent back, read behind the incident one and carried to the
@@ -115,8 +115,9 @@ def radial_crossing(geometry, wave, direction, amplitude, length_scale, dx=1.0e-
     points = np.array([behind, beyond, band.cut])[:, None] * ray[None, :]
     runs = {"coupled": coupled_disc(profile, length, sph_radius, dx, geometry,
                                     band_width=band_width, alpha=alpha, beta=beta,
-                                    fv_scheme=fv_scheme),
-            "fv": fv_grid(profile, length, dx, geometry, fv_scheme=fv_scheme),
+                                    fv_scheme=fv_scheme, limiter=limiter),
+            "fv": fv_grid(profile, length, dx, geometry, fv_scheme=fv_scheme,
+                          limiter=limiter),
             "sph": sph_disc(profile, length, dx, geometry, alpha=alpha, beta=beta)}
     got = crossing_figures(runs, points, t_end, direction, amplitude)
     # the reflected wave is read at the probe behind the incident one and compared with

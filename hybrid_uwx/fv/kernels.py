@@ -12,8 +12,9 @@ from numba import njit
 
 from .eos_bridge import pressure_sound_speed
 
-FIRST_ORDER, MINMOD, VAN_LEER, MC = 0, 1, 2, 3
-LIMITERS = {"first_order": FIRST_ORDER, "minmod": MINMOD, "vanleer": VAN_LEER, "mc": MC}
+FIRST_ORDER, MINMOD, VAN_LEER, MC, WENO5 = 0, 1, 2, 3, 4
+LIMITERS = {"first_order": FIRST_ORDER, "minmod": MINMOD, "vanleer": VAN_LEER, "mc": MC,
+            "weno5": WENO5}
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-NG = 2  # ghost layers: MUSCL needs two cells on each side of a face
+NG = 3  # ghost layers: MUSCL reads two cells on each side of a face, WENO5 three
 GEOMETRIES = ("planar", "cylindrical", "spherical", "axisymmetric")
 
 

@@ -1,13 +1,17 @@
 """The structured compressible FV solver (``hybrid_uwx.core.protocol.Solver`` protocol).
 
 Euler equations in conservative variables (rho, rho u, E) on any ``StructuredMesh``: MUSCL
-reconstruction of (rho, u, rho e) with a TVD limiter, HLLC (or Rusanov) fluxes through the
+reconstruction of (rho, u, rho e) with a TVD limiter (or WENO5-Z), HLLC (or Rusanov) fluxes through the
 EOS dispatch of ``hybrid_uwx.eos`` (any ``kind``), well-balanced geometric sources, ghost-cell
 boundaries (``boundary.py``).  One material per solver.  Two second-order time schemes, both
 through the fused line sweeps of ``fast_sweep.py``:
 
 * ``"rk2"`` (default): unsplit SSP-RK2 (Heun) on the semi-discrete system, CFL on the sum over
   directions of (|u_d| + c)/dx_d;
+* ``"rk3"``: unsplit SSP-RK3 (Shu & Osher 1988) with the same CFL rule as "rk2", three
+  stages at times t, t + dt, t + dt/2; the time scheme to take with the fifth-order
+  ``limiter="weno5"`` reconstruction (SSP-RK2 amplifies the slightly damped waves of a
+  fifth-order upwind scheme);
 * ``"hancock"``: dimensionally split MUSCL-Hancock, one predictor-corrector sweep per direction
   with the sweep order reversed every step (x y z, z y x, ...: Strang splitting over a pair of
   steps), CFL on the largest single-direction (|u_d| + c)/dx_d.  In 1D it is plain
@@ -53,10 +57,12 @@ class FVSolver:
         order (n,), (n, ndim) or (n, 3), (n,)  [kg/m^3, m/s, Pa]
     boundaries : dict {(axis, side): Boundary}; missing sides are walls
     cfl : Courant number of ``stable_dt`` (sum over directions of (|u_d| + c)/dx_d)
-    limiter : "mc" (default), "vanleer", "minmod" or "first_order"
+    limiter : "mc" (default), "vanleer", "minmod", "first_order", or "weno5": the fifth-order
+        WENO-Z reconstruction (``fast_sweep._weno_z``) instead of a limited slope (not with
+        "hancock")
     characteristic : limit characteristic amplitudes (default) rather than primitives
     flux : "hllc" (default) or "rusanov"
-    time_scheme : "rk2" (default) or "hancock" (module docstring)
+    time_scheme : "rk2" (default), "rk3" or "hancock" (module docstring)
     material : index of the solver's material in a multi-material set-up (0 by default), as
         reported by ``fields`` and ``sample``
 
@@ -77,8 +83,10 @@ class FVSolver:
         self.cfl = float(cfl)
         self.limiter = kernels.LIMITERS[limiter]
         self.flux_kind = FLUXES[flux]
-        if time_scheme not in ("rk2", "hancock"):
-            raise ValueError('time_scheme must be "rk2" or "hancock"')
+        if time_scheme not in ("rk2", "rk3", "hancock"):
+            raise ValueError('time_scheme must be "rk2", "rk3" or "hancock"')
+        if time_scheme == "hancock" and limiter == "weno5":
+            raise ValueError('limiter "weno5" needs time_scheme "rk2" or "rk3"')
         self.time_scheme = time_scheme
         self.characteristic = bool(characteristic)
         self._split = time_scheme == "hancock"
@@ -109,10 +117,23 @@ class FVSolver:
         self._U1 = np.zeros(shape if not self._split else (self.nvar, 1, 1, 1))
         self._R = np.zeros(shape if not self._split and self.ndim > 1
                            else (self.nvar, 1, 1, 1))
+        self._U2 = np.zeros(shape if time_scheme == "rk3" else (self.nvar, 1, 1, 1))
+        # per direction, each grid line's flux through its two outer faces (the sweep's
+        # output), and the time-integrated outflow of (rho, rho u, E) through every outer
+        # face since the start (mass, momentum per mesh axis, energy)
+        self._edge_flux = []
+        for d in range(3):
+            o1 = 1 if d == 0 else 0
+            o2 = 2 if d != 2 else 1
+            lines = (mesh.shape[o1] * mesh.shape[o2]) if d < self.ndim else 0
+            self._edge_flux.append(np.zeros((lines, 2, 5)))
+        self._outflow_step = np.zeros(self.nvar)
+        self.outflow = np.zeros(self.nvar)
         self._ghost_cache = {}
         self._W_time = None
-        # ``stage_hook(U1, t)``, when set, may overwrite cells of the RK2 stage value U1
-        # (time t = t_n + dt) before the second stage reads it: the coupling's seam
+        # ``stage_hook(U_s, t_s)``, when set, may overwrite cells of each RK stage value U_s
+        # but the last (at its time t_s: t_n + dt, then for "rk3" t_n + dt/2) before the
+        # next stage reads it: the coupling's seam
         self.stage_hook = None
         self.set_primitive(density, velocity, pressure)
 
@@ -170,12 +191,25 @@ class FVSolver:
                     fill_side(self._W, axis, side, code, self._bc_vectors[(axis, side)],
                               bc.oblique, self.ndim, m.lo, m.hi, self.kind, self.params)
 
-    def _sweep(self, d, U, U0, out, a, b, dt, first, last, hancock):
+    def _sweep(self, d, U, U0, out, a, b, dt, first, last, hancock, weight):
+        """One fused sweep; ``weight`` dt is this stage's share of the step in the outflow
+        through the outer faces (the RK weights of L at each stage)."""
         m = self.mesh
+        edge = self._edge_flux[d]
         fast_sweep.sweep(self._W, U, U0, self._R, out, a, b, dt, d, self.ndim, m.lo, m.hi,
                          self.limiter, self.flux_kind, self.characteristic, self.kind,
                          self.params, m.vol, m.area, m.width, m.centres[0], self._alpha,
-                         hancock, first, last)
+                         hancock, first, last, edge)
+        # face frame (normal d, tangential o1, o2) to mesh axes; outward: high minus low
+        o1 = 1 if d == 0 else 0
+        o2 = 2 if d != 2 else 1
+        net = edge[:, 1, :].sum(axis=0) - edge[:, 0, :].sum(axis=0)
+        step = self._outflow_step
+        step[0] += weight * dt * net[0]
+        for axis, v in ((d, 1), (o1, 2), (o2, 3)):
+            if axis < self.ndim:
+                step[1 + axis] += weight * dt * net[v]
+        step[self.ndim + 1] += weight * dt * net[4]
 
     def _advance_rk2(self, dt):
         """SSP-RK2 (Heun) in Shu-Osher form: U1 = U + dt L(U); U = U/2 + (U1 + dt L(U1))/2."""
@@ -185,13 +219,39 @@ class FVSolver:
             self._primitives(self.U)
         self._fill_ghosts(self.time, axes)
         for d in axes:
-            self._sweep(d, self.U, self.U, self._U1, 0.0, 1.0, dt, d == 0, d == last, False)
+            self._sweep(d, self.U, self.U, self._U1, 0.0, 1.0, dt, d == 0, d == last, False,
+                        0.5)
         if self.stage_hook is not None:
             self.stage_hook(self._U1, self.time + dt)
         self._primitives(self._U1)
         self._fill_ghosts(self.time + dt, axes)
         for d in axes:
-            self._sweep(d, self._U1, self.U, self.U, 0.5, 0.5, dt, d == 0, d == last, False)
+            self._sweep(d, self._U1, self.U, self.U, 0.5, 0.5, dt, d == 0, d == last, False,
+                        0.5)
+
+    def _advance_rk3(self, dt):
+        """SSP-RK3 in Shu-Osher form: U1 = U + dt L(U); U2 = 3/4 U + 1/4 (U1 + dt L(U1));
+        U = 1/3 U + 2/3 (U2 + dt L(U2)); the stage values U1 and U2 stand at t + dt and
+        t + dt/2."""
+        axes = range(self.ndim)
+        last = self.ndim - 1
+        if not self._w_fresh:
+            self._primitives(self.U)
+        self._fill_ghosts(self.time, axes)
+        for d in axes:
+            self._sweep(d, self.U, self.U, self._U1, 0.0, 1.0, dt, d == 0, d == last, False,
+                        1.0 / 6.0)
+        # (stage value, its time, output, a, b, weight of its L in the step: 1/6 1/6 2/3)
+        stages = ((self._U1, self.time + dt, self._U2, 0.75, 0.25, 1.0 / 6.0),
+                  (self._U2, self.time + 0.5 * dt, self.U, 1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0))
+        for stage, t_stage, target, a, b, weight in stages:
+            if self.stage_hook is not None:
+                self.stage_hook(stage, t_stage)
+            self._primitives(stage)
+            self._fill_ghosts(t_stage, axes)
+            for d in axes:
+                self._sweep(d, stage, self.U, target, a, b, dt, d == 0, d == last, False,
+                            weight)
 
     def _advance_hancock(self, dt):
         """Split MUSCL-Hancock: one predictor-corrector sweep per direction, the order
@@ -204,11 +264,11 @@ class FVSolver:
             if n > 0 or not self._w_fresh:
                 self._primitives(self.U)
             self._fill_ghosts(self.time, (d,))
-            self._sweep(d, self.U, self.U, self.U, 0.0, 1.0, dt, True, True, True)
+            self._sweep(d, self.U, self.U, self.U, 0.0, 1.0, dt, True, True, True, 1.0)
 
     # ---- protocol -----------------------------------------------------------------------
     def stable_dt(self):
-        """CFL step: cfl / max_cells sum_d (|u_d| + c)/dx_d ("rk2") or
+        """CFL step: cfl / max_cells sum_d (|u_d| + c)/dx_d ("rk2", "rk3") or
         cfl / max_cells max_d (|u_d| + c)/dx_d ("hancock")."""
         rate = self._primitives(self.U, want_rate=True)
         self._w_fresh = True
@@ -216,13 +276,17 @@ class FVSolver:
 
     def advance(self, dt):
         """One step of the time scheme (module docstring)."""
+        self._outflow_step[:] = 0.0
         if self._split:
             self._advance_hancock(dt)
+        elif self.time_scheme == "rk3":
+            self._advance_rk3(dt)
         else:
             self._advance_rk2(dt)
         self._w_fresh = False
         self._steps += 1
         self.time += dt
+        self.outflow += self._outflow_step
 
     def primitive_fields(self):
         """Interior (rho, velocity (n, 3), p, e) as flat arrays."""
@@ -299,17 +363,25 @@ class FVSolver:
         vol = self.mesh.cell_volumes()
         inner = self.mesh.interior(self.U)
         mom = [float(np.dot(inner[1 + d].ravel(), vol)) for d in range(self.ndim)]
-        return {"mass": float(np.dot(inner[0].ravel(), vol)),
-                "momentum": mom + [0.0] * (3 - self.ndim),
-                "energy": float(np.dot(inner[self.ndim + 1].ravel(), vol))}
+        mass = float(np.dot(inner[0].ravel(), vol))
+        energy = float(np.dot(inner[self.ndim + 1].ravel(), vol))
+        # what the grid holds plus what has left it through its outer faces: constant to
+        # round-off, the fluxes between cells cancelling in pairs
+        return {"mass": mass, "momentum": mom + [0.0] * (3 - self.ndim), "energy": energy,
+                "outflow_mass": float(self.outflow[0]),
+                "outflow_energy": float(self.outflow[self.ndim + 1]),
+                "accounted_mass": mass + float(self.outflow[0]),
+                "accounted_energy": energy + float(self.outflow[self.ndim + 1])}
 
     def get_state(self):
-        return {"time": self.time, "U": self.U.copy(), "steps": self._steps}
+        return {"time": self.time, "U": self.U.copy(), "steps": self._steps,
+                "outflow": self.outflow.copy()}
 
     def set_state(self, state):
         self.time = float(state["time"])
         self.U[...] = state["U"]
         self._steps = int(state.get("steps", 0))  # the split scheme's sweep order
+        self.outflow[:] = state.get("outflow", np.zeros(self.nvar))
         self._w_fresh = False
 
     def run(self, t_end, callbacks=(), max_steps=None):

@@ -1,0 +1,193 @@
+"""The WENO5-Z reconstruction with SSP-RK3 (``limiter="weno5"``, ``time_scheme="rk3"``): the
+acceptance of the MUSCL schemes (shock tubes against the exact Riemann solution, contact,
+rest state) and the orders a fifth-order reconstruction with a third-order time scheme
+should show on smooth waves, against their exact solutions."""
+import numpy as np
+import pytest
+
+from hybrid_uwx.eos import IDEAL_GAS, ideal_gas_params
+from hybrid_uwx.fv import Boundary, FVSolver, box_mesh, line_mesh
+from hybrid_uwx.fv.shocktube import make_shocktube
+from test_fv_geometry import MATERIALS, MESHES, _simple_wave
+from test_fv_shocktube import RESOLUTIONS, _contact_window, _observed_order
+
+WENO = {"limiter": "weno5", "time_scheme": "rk3"}
+
+
+def _tube(preset, n, **kw):
+    case = make_shocktube(preset, n)
+    s = case.solver
+    rho, vel, p, _ = s.primitive_fields()
+    solver = FVSolver(s.mesh, s.kind, s.params, rho, vel, p, boundaries=s.boundaries, **kw)
+    solver.run(case.t_end)
+    return case, solver.fields()
+
+
+@pytest.mark.parametrize("preset", ["sod", "water"])
+def test_weno_shock_tube_converges_stays_positive_and_beats_mc(preset):
+    errors = []
+    for n in RESOLUTIONS:
+        case, f = _tube(preset, n, **WENO)
+        x = f["position"][:, 0]
+        errors.append(np.mean(np.abs(f["density"] - case.exact(x)["density"])))
+        assert f["density"].min() > 0.0 and f["pressure"].min() > 0.0
+    order = _observed_order(RESOLUTIONS, errors)
+    case, f = _tube(preset, RESOLUTIONS[2])
+    x = f["position"][:, 0]
+    mc = np.mean(np.abs(f["density"] - case.exact(x)["density"]))
+    print(f"weno5-rk3 {preset}: L1(rho) {errors}, order {order:.3f}; mc-rk2 at "
+          f"{RESOLUTIONS[2]}: {mc:.3e}")
+    assert order >= 0.8
+    assert errors[2] < mc
+
+
+@pytest.mark.parametrize("preset", ["sod", "water"])
+def test_weno_no_oscillation_above_one_percent_at_contact(preset):
+    case, f = _tube(preset, 400, **WENO)
+    x = f["position"][:, 0]
+    window, star = _contact_window(case, x)
+    window &= np.abs(x - (case.x0 + star.velocity * case.t_end)) < 20 * (x[1] - x[0])
+    assert np.max(np.abs(f["pressure"][window] - star.pressure)) <= 0.01 * star.pressure
+    assert np.max(np.abs(f["velocity"][window, 0] - star.velocity)) <= 0.01 * abs(star.velocity)
+    lo = min(star.density_left, star.density_right)
+    hi = max(star.density_left, star.density_right)
+    d = f["density"][window]
+    assert d.min() >= lo - 0.01 * (hi - lo) and d.max() <= hi + 0.01 * (hi - lo)
+
+
+def _cell_averages(f, edges, points=5):
+    """Gauss-Legendre averages over each cell of f(x) -> tuple of arrays."""
+    nodes, weights = np.polynomial.legendre.leggauss(points)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    half = 0.5 * (edges[1:] - edges[:-1])
+    values = [f(mid + half * z) for z in nodes]
+    return tuple(sum(0.5 * w * v[k] for w, v in zip(weights, values))
+                 for k in range(len(values[0])))
+
+
+def test_weno_smooth_simple_wave_converges_at_third_order():
+    """A simple wave before it steepens (``test_fv_geometry._simple_wave``), started from
+    and compared with exact cell averages (point values would cap the order at two): the
+    time scheme's third order at a fixed Courant number bounds the observed order.  The
+    wave is narrow enough (tails of 2e-15 at the ends) that the outflow faces add nothing."""
+    gamma, amplitude, centre, width, t_end = 1.4, 0.05, 0.35, 0.06, 0.3
+
+    def conserved(t):
+        def f(x):
+            rho, u, p = _simple_wave(x, t, 1.0, gamma, amplitude, centre, width)
+            return rho, rho * u, p / (gamma - 1.0) + 0.5 * rho * u * u
+        return f
+
+    cells = (50, 100, 200, 400)
+    errors = []
+    for n in cells:
+        mesh = line_mesh(0.0, 1.0, n)
+        rho, u, p = _simple_wave(mesh.cell_positions()[:, 0], 0.0, 1.0, gamma, amplitude,
+                                 centre, width)
+        bcs = {(0, 0): Boundary("outflow"), (0, 1): Boundary("outflow")}
+        solver = FVSolver(mesh, IDEAL_GAS, ideal_gas_params(gamma), rho, u[:, None], p,
+                          boundaries=bcs, cfl=0.5, **WENO)
+        inner = mesh.interior(solver.U)
+        for v, average in enumerate(_cell_averages(conserved(0.0), mesh.edges[0])):
+            inner[v] = average.reshape(inner[v].shape)
+        solver.run(t_end)
+        rho_exact = _cell_averages(conserved(t_end), mesh.edges[0])[0]
+        errors.append(np.mean(np.abs(mesh.interior(solver.U)[0].ravel() - rho_exact)))
+    order = _observed_order(cells, errors)
+    print(f"weno5-rk3 simple wave: L1 {errors} order {order:.3f}")
+    assert order >= 2.8
+
+
+def test_weno_spherical_acoustic_pulse_converges_at_second_order():
+    """The geometric source (cell-centre pressure on the area difference) is second order:
+    so is the spherical scheme, with a smaller error than MUSCL at the same cells."""
+    gamma, rho0, c0 = 1.4, 1.0, 1.0
+    p0 = rho0 * c0 ** 2 / gamma
+    amp, r_c, w, t_end = 1e-5, 0.35, 0.1, 0.3
+
+    def g(s):
+        return amp * w * np.exp(-((s - r_c) / w) ** 2)
+
+    def exact(r, t):
+        s = r - c0 * t
+        dg = -2.0 * (s - r_c) / w ** 2 * g(s)
+        return rho0 + rho0 * dg / r / c0, dg / r - g(s) / r ** 2, p0 + rho0 * c0 * dg / r
+
+    def error(n, **kw):
+        mesh = line_mesh(0.0, 1.0, n, geometry="spherical")
+        r = mesh.cell_positions()[:, 0]
+        rho, u, p = exact(r, 0.0)
+        bcs = {(0, 0): Boundary("symmetry"), (0, 1): Boundary("outflow")}
+        solver = FVSolver(mesh, IDEAL_GAS, ideal_gas_params(gamma), rho, u[:, None], p,
+                          boundaries=bcs, cfl=0.5, **kw)
+        solver.run(t_end)
+        return np.mean(np.abs(solver.fields()["pressure"] - exact(r, t_end)[2]))
+
+    cells = (100, 200, 400)
+    errors = [error(n, **WENO) for n in cells]
+    order = _observed_order(cells, errors)
+    mc = error(cells[0])
+    print(f"weno5-rk3 spherical pulse: L1(p) {errors} order {order:.3f}; mc-rk2 {mc:.3e}")
+    assert order >= 1.8
+    assert errors[0] < mc
+
+
+@pytest.mark.parametrize("mesh_name", sorted(MESHES))
+def test_weno_uniform_state_at_rest_stays_exactly_at_rest(mesh_name):
+    """The reconstruction works on differences from the cell's own state: a uniform state
+    has faces equal to the cells, and the well-balanced source keeps it exact."""
+    mesh = MESHES[mesh_name]()
+    kind, params, rho0, p0 = MATERIALS[sorted(MATERIALS)[0]]
+    n = mesh.n_cells
+    kinds = ["symmetry", "nonreflecting", "wall"]
+    bcs = {}
+    for axis in range(mesh.ndim):
+        for side in (0, 1):
+            k = kinds[(axis + side) % 3]
+            if mesh.geometry != "planar" and axis == 0 and side == 0:
+                k = "symmetry"
+            bcs[(axis, side)] = Boundary(k, state=(rho0, (0, 0, 0), p0))
+    solver = FVSolver(mesh, kind, params, np.full(n, rho0), np.zeros((n, 3)),
+                      np.full(n, p0), boundaries=bcs, **WENO)
+    before = solver.get_state()["U"].copy()
+    for _ in range(10):
+        solver.advance(solver.stable_dt())
+    assert np.array_equal(mesh.interior(solver.get_state()["U"]), mesh.interior(before))
+
+
+def test_weno_with_the_split_scheme_is_refused():
+    mesh = line_mesh(0.0, 1.0, 10)
+    with pytest.raises(ValueError, match="weno5"):
+        FVSolver(mesh, IDEAL_GAS, ideal_gas_params(), np.ones(10), np.zeros((10, 1)),
+                 np.ones(10), limiter="weno5", time_scheme="hancock")
+
+
+@pytest.mark.parametrize("geometry, scheme", [("planar", {}), ("axisymmetric", WENO),
+                                              ("spherical", {"time_scheme": "hancock"})])
+def test_outflow_through_the_outer_faces_closes_the_mass_and_energy_budget(geometry,
+                                                                           scheme):
+    """A blast leaving through non-reflecting faces: the grid's content falls by percents,
+    content plus the time-integrated outflow (``FVSolver.outflow``) stays constant to
+    round-off, whichever time scheme weights the stages."""
+    if geometry == "spherical":
+        mesh = line_mesh(0.0, 1.0, 80, geometry="spherical")
+    else:
+        mesh = box_mesh([(0, 1), (0, 1)], [32, 36], geometry=geometry)
+    kind, params = IDEAL_GAS, ideal_gas_params()
+    pos = mesh.cell_positions()
+    r = np.linalg.norm(pos, axis=1)
+    n = mesh.n_cells
+    bump = 1.0 / (1.0 + np.exp((r - 0.3) / 0.03))
+    far = Boundary("nonreflecting", state=(1.0, (0, 0, 0), 1.0))
+    bcs = {(a, 1): far for a in range(mesh.ndim)}
+    bcs[(0, 0)] = Boundary("symmetry")
+    if mesh.ndim > 1:
+        bcs[(1, 0)] = far
+    solver = FVSolver(mesh, kind, params, 1.0 + bump, np.zeros((n, 3)), 1.0 + 4.0 * bump,
+                      boundaries=bcs, **scheme)
+    start = solver.diagnostics()
+    solver.run(0.8)
+    end = solver.diagnostics()
+    assert abs(end["mass"] / start["mass"] - 1.0) > 1e-3
+    for name in ("accounted_mass", "accounted_energy"):
+        assert abs(end[name] / start[name] - 1.0) < 1e-12
