@@ -79,7 +79,8 @@ from .kernels import SUPPORT
 from .neighbours import build_images, find_neighbours, pair_chunks, spatial_order
 from .particles import BUFFER, FLUID, WALL, ParticleSet
 from .sampling import COVERAGE, fit_at_points
-from .walls import mls_interpolate
+from .walls import REPULSION_STRENGTH, add_wall_repulsion, limit_shift_at_walls, \
+    mls_interpolate, wall_planes
 from ..core.coordinates import SCALARS, as_points, cartesian_velocity, check_names, \
     solver_coordinates
 from numba import njit, prange
@@ -505,9 +506,18 @@ class SPHSolver:
                           de, shift_sum, max_mu)
         if cfg.sponge_width > 0.0:
             self._sponge(x3, v3, rho, e, drho, dv, de)
+        walls = None
+        if gh.size:
+            # the first layer held at half a spacing from the wall (``walls``)
+            walls = (fo, neighbours, wall_planes(s.position, s.mirror, s.flip, s.kind, WALL,
+                                                 src, img_sign, img_pos))
+            strength = REPULSION_STRENGTH * mats.reference_sound_speed[s.material[sel]] ** 2
+            add_wall_repulsion(targets, fo, neighbours, X, *walls[2], 0.5 * spacing, strength,
+                               dv)
         if bulk_mu is not None:
             max_mu = bulk_mu
-        rates = {"drho": drho, "dv": dv[:, :dim], "de": de, "p": p, "c": c, "max_mu": max_mu}
+        rates = {"drho": drho, "dv": dv[:, :dim], "de": de, "p": p, "c": c, "max_mu": max_mu,
+                 "walls": walls}
         if cfg.variable_h:
             # Benz (1990): dh/dt = -(h / (d rho)) drho/dt.  In (r, z) rings follow the
             # volumetric density, h ~ rho^(-1/3) (sph.axisymmetric): the meridian-area
@@ -676,7 +686,7 @@ class SPHSolver:
         s.internal_energy[gh] = e[gh]
         s.pressure[:] = r2["p"]
         if self.config.shifting:
-            x[fl] += self._shift(r2)
+            x[fl] += self._shift(r2, x)
         s.position[fl] = x[fl]
         s.position[bf] = x_start[bf] + dt * s.velocity[bf]
         self._finish_step(dt, x_start, h_start)
@@ -745,7 +755,7 @@ class SPHSolver:
             s.smoothing_length[fl] = self._new_smoothing_length(h0[fl], sums[4] / 6.0, dt)
         s.pressure[:] = rates["p"]
         if shift_rates is not None:
-            s.position[fl] += self._shift(shift_rates)
+            s.position[fl] += self._shift(shift_rates, s.position)
         s.position[self.buffers] = x0[self.buffers] + dt * v0[self.buffers]
         self._finish_step(dt, x0, h0)
 
@@ -760,8 +770,10 @@ class SPHSolver:
                 if outside.any():
                     col[outside] = lo + np.mod(col[outside] - lo, hi - lo)
 
-    def _shift(self, r):
-        """delta+ displacement of the fluid particles from the half-step data."""
+    def _shift(self, r, x):
+        """delta+ displacement of the fluid particles from the half-step data, the
+        particles being at ``x`` (n, d) before it; no shift brings a particle nearer than
+        half a spacing to a wall (``walls.limit_shift_at_walls``)."""
         cfg = self.config
         fl = self._sel
         nf = self.fluid.size
@@ -776,6 +788,10 @@ class SPHSolver:
         h = self.particles.smoothing_length[fl]
         shifting.displacement(r["shift_sum"], h, coefficient, mode, normal,
                               h / cfg.h_over_dx, cfg.max_shift_fraction, out)
+        if r["walls"] is not None:
+            offsets, neighbours, planes = r["walls"]
+            limit_shift_at_walls(self.fluid, offsets, neighbours, _pad3(x), *planes,
+                                 0.5 * h / cfg.h_over_dx, out)
         return out[:, :self.dim]
 
     def fields(self):

@@ -177,3 +177,136 @@ def box_wall_ghosts(lo, hi, dx, layers, walls):
         mirror[t, a] = 2 * hi[a] - pos[t, a]
         flip[t, a] = -1
     return pos, mirror, flip
+
+
+# ----------------------------------------------------------------------------------------
+# Walls that hold: the first fluid layer kept at half a spacing from the wall surface
+#
+# The wall surface seen by a fluid particle is made of the reflection planes of the face
+# ghosts in its neighbour list (a face ghost is mirrored across one plane; corner ghosts,
+# mirrored across a corner point, carry no plane of their own).  Its distance to the wall
+# is the least signed distance to those planes, which for the box's convex interior is the
+# distance to the nearest face.  The first row of the fluid lattice sits half a spacing
+# from the wall (the particle's own cell of fluid ends at the wall), so half the local
+# spacing, r0 = h / (2 h/dx), is where both rules below begin.
+
+# most distinct wall planes near one particle (a 3D box corner has three)
+MAX_PLANES = 6
+# Monaghan (1994) takes D = 5 g H, 2.5 times the square of the largest flow speed
+# sqrt(2 g H) of a dam break; a weakly compressible run chooses c0 at least ten times the
+# largest flow speed, so D = 2.5 (c0/10)^2
+REPULSION_STRENGTH = 0.025
+# inside r0/2 the force is held at its value there (a particle is never meant to be so
+# deep; a finite force keeps the step bound finite if one is)
+DEEPEST_FRACTION = 0.5
+
+
+def wall_planes(position, mirror, flip, kind, wall_kind, src, img_sign, img_pos):
+    """Reflection plane of every source row (particles, then images): whether the row is a
+    face ghost (N,), a point on its plane (N, 3) and the plane's unit normal into the fluid
+    (N, 3).
+    A ghost's plane lies halfway between it and its mirror point, normal to the segment;
+    an image carries its source's plane, reflected or translated with it."""
+    n, dim = position.shape
+    faces = (kind == wall_kind) & ((flip < 0.0).sum(axis=1) == 1)
+    centre = np.zeros((n, 3))
+    normal = np.zeros((n, 3))
+    gap = mirror[faces] - position[faces]
+    centre[faces, :dim] = position[faces] + 0.5 * gap
+    normal[faces, :dim] = gap / np.linalg.norm(gap, axis=1)[:, None]
+    half_gap = np.zeros((n, 3))
+    half_gap[faces, :dim] = 0.5 * gap
+    sign = np.ones((src.size, 3))
+    sign[:, :dim] = img_sign
+    img_centre = np.zeros((src.size, 3))
+    img_centre[:, :dim] = img_pos
+    img_centre += half_gap[src] * sign
+    return (np.concatenate([faces, faces[src]]), np.concatenate([centre, img_centre]),
+            np.concatenate([normal, normal[src] * sign]))
+
+
+@njit(cache=True)
+def _near_planes(i, neighbours, x, is_face, centre, normal, reach, plane_normal,
+                 plane_distance):
+    """The distinct wall planes of the face ghosts in ``neighbours`` nearer to x_i than
+    ``reach``: their normals and signed distances into ``plane_normal`` (MAX_PLANES, 3)
+    and ``plane_distance`` (MAX_PLANES,); returns how many."""
+    count = 0
+    for j in neighbours:
+        if not is_face[j]:
+            continue
+        d = ((x[i, 0] - centre[j, 0]) * normal[j, 0] + (x[i, 1] - centre[j, 1]) * normal[j, 1]
+             + (x[i, 2] - centre[j, 2]) * normal[j, 2])
+        if d >= reach:
+            continue
+        known = False
+        for k in range(count):
+            same = (plane_normal[k, 0] * normal[j, 0] + plane_normal[k, 1] * normal[j, 1]
+                    + plane_normal[k, 2] * normal[j, 2])
+            if same > 1.0 - 1e-9 and abs(plane_distance[k] - d) <= 1e-9 * reach:
+                known = True
+                break
+        if known or count == MAX_PLANES:
+            continue
+        for a in range(3):
+            plane_normal[count, a] = normal[j, a]
+        plane_distance[count] = d
+        count += 1
+    return count
+
+
+@njit(cache=True, parallel=True)
+def add_wall_repulsion(targets, offsets, neighbours, x, is_face, centre, normal, half_spacing,
+                       strength, dv):
+    """Add to the accelerations ``dv`` (nt, 3) of the targets the repulsion of each wall
+    plane nearer than r0 = ``half_spacing`` (nt,), the Lennard-Jones form of Monaghan
+    (1994, JCP 110:399, eq. 4.1) with p1 = 12, p2 = 4, along the plane's normal n:
+
+        a = n (D/d) [(r0/d)^12 - (r0/d)^4]   for d < r0, else 0,
+
+    d the particle's distance to the plane, D = ``strength`` (nt,) [m^2/s^2].  It is minus
+    the gradient of the potential D [(r0/d)^12/12 - (r0/d)^4/4], so it does no net work over
+    a particle's approach and return, and it vanishes at and beyond r0: a first layer at
+    half a spacing, as in a still tank, feels none.  Below r0/2 (``DEEPEST_FRACTION``) d is
+    held at r0/2.  The sources of target t are ``neighbours[offsets[t]:offsets[t + 1]]``."""
+    for t in prange(targets.shape[0]):
+        plane_normal = np.empty((MAX_PLANES, 3))
+        plane_distance = np.empty(MAX_PLANES)
+        r0 = half_spacing[t]
+        count = _near_planes(targets[t], neighbours[offsets[t]:offsets[t + 1]], x, is_face,
+                             centre, normal, r0, plane_normal, plane_distance)
+        for k in range(count):
+            d = max(plane_distance[k], DEEPEST_FRACTION * r0)
+            s4 = (r0 / d) ** 4
+            a = strength[t] / d * (s4 * s4 * s4 - s4)
+            for c in range(3):
+                dv[t, c] += a * plane_normal[k, c]
+
+
+@njit(cache=True, parallel=True)
+def limit_shift_at_walls(targets, offsets, neighbours, x, is_face, centre, normal,
+                         half_spacing, shift):
+    """Cut the shifting displacements ``shift`` (nt, d) of the targets, in place, so that
+    no shift brings a particle nearer to a wall plane than r0 = ``half_spacing`` (nt,), nor
+    nearer still if it is already: along each plane's normal n the component s.n is raised
+    to at least min(0, r0 - d).  Shifting regularises the particle distribution towards
+    the lattice the ghosts continue, whose first row is at r0; without the limit, the
+    tangential shift of a free-surface particle at a wall (its normal, from the indicator
+    gradient, tilted towards the ghosts) carries it into the wall, where the free-surface
+    pressure of the ghosts does not push it back."""
+    dim = shift.shape[1]
+    for t in prange(targets.shape[0]):
+        plane_normal = np.empty((MAX_PLANES, 3))
+        plane_distance = np.empty(MAX_PLANES)
+        r0 = half_spacing[t]
+        # planes the shift (at most a fraction of a spacing) could bring within r0
+        count = _near_planes(targets[t], neighbours[offsets[t]:offsets[t + 1]], x, is_face,
+                             centre, normal, 2.0 * r0 + 1e-300, plane_normal, plane_distance)
+        for k in range(count):
+            along = 0.0
+            for c in range(dim):
+                along += shift[t, c] * plane_normal[k, c]
+            least = min(0.0, r0 - plane_distance[k])
+            if along < least:
+                for c in range(dim):
+                    shift[t, c] += (least - along) * plane_normal[k, c]
