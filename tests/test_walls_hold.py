@@ -1,14 +1,11 @@
-"""Walls that hold: no fluid particle comes nearer than 0.4 spacings to a ghost wall, on any
-step of a still tank or of a dam break (``sph.walls``: the Monaghan 1994 repulsion within
-half a spacing and the shifting limit).
+"""Walls that hold: no fluid particle enters a ghost wall on any step of a still tank or of
+a dam break, and in still water the first row keeps its lattice place, half a spacing off
+the wall (``sph.walls.limit_shift_at_walls``).
 
-Why 0.4 dx: the repulsion alone stops a particle that meets the wall head-on at c0/10, the
-largest flow speed a weakly compressible run admits, at 0.43 dx (its kinetic energy equal
-to the potential D [(r0/d)^12/12 - (r0/d)^4/4] climbed from r0 = dx/2, D = 0.025 c0^2); the
-ghosts' pressure only adds to it.  Without the two rules, the dam break's free-surface
-particles at the left wall are shifted through it (x < 0 from T = 0.33) and the tongue's
-into the bed, and a still tank's first row creeps from 0.5 to 0.29 spacings off the side
-wall (validation/dambreak/RESULTS.md).
+Without the shifting limit the dam break's free-surface particles at the left wall are
+shifted through it (x < 0 from T = 0.33) and the tongue's into the bed, and a still tank's
+first row creeps from 0.5 to 0.29 spacings off the side wall where the free surface meets
+it (validation/dambreak/RESULTS.md).
 """
 import numpy as np
 import pytest
@@ -16,10 +13,12 @@ import pytest
 import hybrid_uwx
 from hybrid_uwx.core.callbacks import Callback
 from hybrid_uwx.core.loop import run_to
-from hybrid_uwx.sph.walls import add_wall_repulsion, limit_shift_at_walls, wall_planes
+from hybrid_uwx.sph.walls import limit_shift_at_walls, wall_planes
 from hybrid_uwx.sph.particles import WALL
 
-CLOSEST = 0.4  # spacings
+# still water: the first row stays within the settling's jitter (a few hundredths of a
+# spacing) of its lattice place
+STILL_CLOSEST = 0.45  # spacings
 
 
 class WallGap(Callback):
@@ -56,19 +55,20 @@ def least_gap(name, overrides, planes):
     return gap.least
 
 
-def test_no_particle_reaches_the_walls_of_a_still_tank():
+def test_the_first_row_of_a_still_tank_keeps_its_place_off_the_walls():
     least = least_gap("hydrostatic-2d", {"dx": 0.025, "t_end": 0.25},
                       lambda c: [(0, 0.0, -1), (0, c["width"], 1), (1, 0.0, -1)])
-    assert least > CLOSEST
+    assert least > STILL_CLOSEST
 
 
-def test_no_particle_reaches_the_walls_in_a_dam_break():
+@pytest.mark.parametrize("wall_slip", ["free-slip", "no-slip"])
+def test_no_particle_enters_a_wall_in_a_dam_break(wall_slip):
     L = 0.146
     # L/dx = 10 to T = 2.9, past the left-wall and bed crossings of unheld walls (T = 0.33
     # and 0.41) and the surge's arrival at the far wall (T ~ 2.6)
-    least = least_gap("dambreak-2d", {"dx": L / 10, "t_end": 0.25},
+    least = least_gap("dambreak-2d", {"dx": L / 10, "t_end": 0.25, "wall_slip": wall_slip},
                       lambda c: [(0, 0.0, -1), (0, 4 * L, 1), (1, 0.0, -1)])
-    assert least > CLOSEST
+    assert least > 0.0
 
 
 def _bed(dx, rows=3, columns=12):
@@ -92,20 +92,6 @@ def _one_particle_over_the_bed(height, dx):
     x3 = np.zeros((x.shape[0], 3))
     x3[:, :2] = x
     return x3, planes, np.array([0, x.shape[0]]), np.arange(x.shape[0])
-
-
-@pytest.mark.parametrize("height", [0.3, 0.45, 0.5, 0.7])
-def test_wall_repulsion_is_the_lennard_jones_force_within_half_a_spacing(height):
-    dx = 0.01
-    strength = 2.0
-    x3, planes, offsets, neighbours = _one_particle_over_the_bed(height * dx, dx)
-    dv = np.zeros((1, 3))
-    add_wall_repulsion(np.array([0]), offsets, neighbours, x3, *planes, np.array([dx / 2]),
-                       np.array([strength]), dv)
-    d, r0 = height * dx, dx / 2
-    expected = strength / d * ((r0 / d) ** 12 - (r0 / d) ** 4) if d < r0 else 0.0
-    # one plane, counted once however many of its ghosts are in reach; along its normal
-    np.testing.assert_allclose(dv[0], [0.0, expected, 0.0], rtol=1e-12, atol=0.0)
 
 
 def test_shifting_stops_half_a_spacing_from_the_wall():

@@ -79,8 +79,7 @@ from .kernels import SUPPORT
 from .neighbours import build_images, find_neighbours, pair_chunks, spatial_order
 from .particles import BUFFER, FLUID, WALL, ParticleSet
 from .sampling import COVERAGE, fit_at_points
-from .walls import REPULSION_STRENGTH, add_wall_repulsion, limit_shift_at_walls, \
-    mls_interpolate, wall_planes
+from .walls import limit_shift_at_walls, mls_interpolate, wall_planes
 from ..core.coordinates import SCALARS, as_points, cartesian_velocity, check_names, \
     solver_coordinates
 from numba import njit, prange
@@ -507,13 +506,10 @@ class SPHSolver:
         if cfg.sponge_width > 0.0:
             self._sponge(x3, v3, rho, e, drho, dv, de)
         walls = None
-        if gh.size:
-            # the first layer held at half a spacing from the wall (``walls``)
+        if gh.size and want_shift:
+            # the wall planes near each fluid particle, for the shifting limit (``_shift``)
             walls = (fo, neighbours, wall_planes(s.position, s.mirror, s.flip, s.kind, WALL,
                                                  src, img_sign, img_pos))
-            strength = REPULSION_STRENGTH * mats.reference_sound_speed[s.material[sel]] ** 2
-            add_wall_repulsion(targets, fo, neighbours, X, *walls[2], 0.5 * spacing, strength,
-                               dv)
         if bulk_mu is not None:
             max_mu = bulk_mu
         rates = {"drho": drho, "dv": dv[:, :dim], "de": de, "p": p, "c": c, "max_mu": max_mu,

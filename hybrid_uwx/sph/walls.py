@@ -10,6 +10,13 @@ truncated or the fit ill-conditioned) and given to the ghosts:
   from the same jump, rho_g = rho_m + (p_g - p_m)/c_m^2;
 * velocity: the wall-normal components reversed (no penetration); the tangential ones kept
   (free slip) or reversed too (no slip), the wall being at rest.
+
+The ghosts' pressure is the fluid's own, about zero where a free surface or a thin layer
+meets the wall, so it does not hold what delta+ shifting pushes there: the shift of a
+free-surface particle is tangential to a normal taken from the indicator gradient, which
+the ghosts tilt towards the wall, and step after step it carries the particle through.
+``limit_shift_at_walls`` therefore stops every shift at half a spacing from the wall
+planes (the place of the first lattice row), and never lets it bring a particle nearer.
 """
 import math
 
@@ -180,33 +187,24 @@ def box_wall_ghosts(lo, hi, dx, layers, walls):
 
 
 # ----------------------------------------------------------------------------------------
-# Walls that hold: the first fluid layer kept at half a spacing from the wall surface
+# Walls that hold: shifting never carries the first fluid layer nearer than half a spacing
 #
 # The wall surface seen by a fluid particle is made of the reflection planes of the face
 # ghosts in its neighbour list (a face ghost is mirrored across one plane; corner ghosts,
 # mirrored across a corner point, carry no plane of their own).  Its distance to the wall
 # is the least signed distance to those planes, which for the box's convex interior is the
-# distance to the nearest face.  The first row of the fluid lattice sits half a spacing
-# from the wall (the particle's own cell of fluid ends at the wall), so half the local
-# spacing, r0 = h / (2 h/dx), is where both rules below begin.
+# distance to the nearest face.  The first row of the fluid lattice sits half a spacing,
+# r0 = h / (2 h/dx), from the wall (the particle's own cell of fluid ends at the wall).
 
 # most distinct wall planes near one particle (a 3D box corner has three)
 MAX_PLANES = 6
-# Monaghan (1994) takes D = 5 g H, 2.5 times the square of the largest flow speed
-# sqrt(2 g H) of a dam break; a weakly compressible run chooses c0 at least ten times the
-# largest flow speed, so D = 2.5 (c0/10)^2
-REPULSION_STRENGTH = 0.025
-# inside r0/2 the force is held at its value there (a particle is never meant to be so
-# deep; a finite force keeps the step bound finite if one is)
-DEEPEST_FRACTION = 0.5
 
 
 def wall_planes(position, mirror, flip, kind, wall_kind, src, img_sign, img_pos):
     """Reflection plane of every source row (particles, then images): whether the row is a
     face ghost (N,), a point on its plane (N, 3) and the plane's unit normal into the fluid
-    (N, 3).
-    A ghost's plane lies halfway between it and its mirror point, normal to the segment;
-    an image carries its source's plane, reflected or translated with it."""
+    (N, 3).  A ghost's plane lies halfway between it and its mirror point, normal to the
+    segment; an image carries its source's plane, reflected or translated with it."""
     n, dim = position.shape
     faces = (kind == wall_kind) & ((flip < 0.0).sum(axis=1) == 1)
     centre = np.zeros((n, 3))
@@ -256,44 +254,19 @@ def _near_planes(i, neighbours, x, is_face, centre, normal, reach, plane_normal,
 
 
 @njit(cache=True, parallel=True)
-def add_wall_repulsion(targets, offsets, neighbours, x, is_face, centre, normal, half_spacing,
-                       strength, dv):
-    """Add to the accelerations ``dv`` (nt, 3) of the targets the repulsion of each wall
-    plane nearer than r0 = ``half_spacing`` (nt,), the Lennard-Jones form of Monaghan
-    (1994, JCP 110:399, eq. 4.1) with p1 = 12, p2 = 4, along the plane's normal n:
-
-        a = n (D/d) [(r0/d)^12 - (r0/d)^4]   for d < r0, else 0,
-
-    d the particle's distance to the plane, D = ``strength`` (nt,) [m^2/s^2].  It is minus
-    the gradient of the potential D [(r0/d)^12/12 - (r0/d)^4/4], so it does no net work over
-    a particle's approach and return, and it vanishes at and beyond r0: a first layer at
-    half a spacing, as in a still tank, feels none.  Below r0/2 (``DEEPEST_FRACTION``) d is
-    held at r0/2.  The sources of target t are ``neighbours[offsets[t]:offsets[t + 1]]``."""
-    for t in prange(targets.shape[0]):
-        plane_normal = np.empty((MAX_PLANES, 3))
-        plane_distance = np.empty(MAX_PLANES)
-        r0 = half_spacing[t]
-        count = _near_planes(targets[t], neighbours[offsets[t]:offsets[t + 1]], x, is_face,
-                             centre, normal, r0, plane_normal, plane_distance)
-        for k in range(count):
-            d = max(plane_distance[k], DEEPEST_FRACTION * r0)
-            s4 = (r0 / d) ** 4
-            a = strength[t] / d * (s4 * s4 * s4 - s4)
-            for c in range(3):
-                dv[t, c] += a * plane_normal[k, c]
-
-
-@njit(cache=True, parallel=True)
 def limit_shift_at_walls(targets, offsets, neighbours, x, is_face, centre, normal,
                          half_spacing, shift):
     """Cut the shifting displacements ``shift`` (nt, d) of the targets, in place, so that
     no shift brings a particle nearer to a wall plane than r0 = ``half_spacing`` (nt,), nor
     nearer still if it is already: along each plane's normal n the component s.n is raised
-    to at least min(0, r0 - d).  Shifting regularises the particle distribution towards
-    the lattice the ghosts continue, whose first row is at r0; without the limit, the
-    tangential shift of a free-surface particle at a wall (its normal, from the indicator
-    gradient, tilted towards the ghosts) carries it into the wall, where the free-surface
-    pressure of the ghosts does not push it back."""
+    to at least min(0, r0 - d), d the particle's distance to the plane.  It is the
+    free-surface rule of delta+ shifting (Sun et al. 2017, CMAME 315:25: no shift along the
+    surface normal) applied at the wall on the wall's side only: shifting regularises the
+    particles towards the lattice that the ghosts continue, whose first row is at r0, and a
+    shift away from the wall is kept.  Without it, the tangential shift of a free-surface
+    particle at a wall (its normal, from the indicator gradient, tilted towards the ghosts)
+    carries it into the wall, where the ghosts' free-surface pressure does not push it
+    back.  Positions only: mass, momentum and energy are untouched."""
     dim = shift.shape[1]
     for t in prange(targets.shape[0]):
         plane_normal = np.empty((MAX_PLANES, 3))

@@ -12,9 +12,8 @@ and a narrower kernel, and measures the front under two other definitions.
                                            [--sensitivity] [--reuse]
 """
 import argparse
-import datetime
 import json
-import platform
+import subprocess
 from pathlib import Path
 
 import matplotlib
@@ -37,44 +36,44 @@ DIAGNOSIS = """
 ## What the figures say
 
 * **Resolution, sound speed, viscosity, kernel** (first two tables): at h/dx = 2 the
-  largest free-slip errors change by half a point against Martin & Moyce and by 4
-  points against Koshizuka & Oka from L/dx = 25 to 40, and move by 1-2 points with
-  c0 doubled or the artificial viscosity cut five-fold: the weak compressibility and
-  the viscosity are not the cause.  The kernel width does
-  matter: h/dx = 1.5 at L/dx = 25 lowers the largest errors by 6-11 points, still about
-  20%.  The answer at a fixed h/dx converges in dx but depends on the neighbour count;
-  which h/dx is nearer the continuum would need runs with h -> 0 and h/dx growing
-  together, not done here.
+  largest free-slip errors fall by 1.4-2.4 points from L/dx = 25 to 40, and move by at
+  most 2.6 points with c0 doubled, the artificial viscosity cut five-fold or the kernel
+  narrowed to h/dx = 1.5: the weak compressibility, the viscosity and the neighbour count
+  are not the cause.
 * **Front definition** (last table): counting only the particles connected to the main
-  body (within 1.5 spacings of one another) lowers the largest errors by 3-8 points;
+  body (within 1.5 spacings of one another) lowers the largest errors by up to 5 points;
   counting only where the layer is at least 0.1 L deep (14.6 mm, 2.5 to 4 spacings)
-  roughly halves them, to 12-18%, still above 8%.  Neither is adopted: the experiments
-  photographed the leading edge of the water on the plane and state no depth, and a
-  depth picked here would be picked by what it gives.  The default definition (leading
-  particle edge, `surge_front`) stays.  The thin layer ahead of the bulk is itself the
-  frictionless model's answer: a frictionless tongue on the bed, which a real front,
-  held back by friction at its tip (Dressler 1952; Whitham 1955), does not form.
-* **Time origin**: against both Martin & Moyce series the lag is nearly the same at
-  every point (a difference of time origin, the signature of a release that is not
-  instantaneous).  A fixed release time in
-  seconds would give lags in T = t sqrt(2g/a) in the ratio sqrt(2) between the
-  1.125 in and 2.25 in columns; the measured lags are about equal.  Against Koshizuka &
-  Oka (whose series starts at T = 0, Z = 1) the computed front agrees up to T = 0.4 and
-  the lag then grows steadily: their front is slower, not later.  No time shift is
-  applied to any series: none follows from the experiments' own descriptions that are
-  available to us, and the one published in a validation (Lethe's VOF example, +0.175
-  in T against Martin & Moyce) is a fitted value for a different solver.
+  roughly halves them against Martin & Moyce, to 12-18%, still above 8%.  Neither is
+  adopted: the experiments photographed the leading edge of the water on the plane and
+  state no depth, and a depth picked here would be picked by what it gives.  The default
+  definition (leading particle edge, `surge_front`) stays.  The thin layer ahead of the
+  bulk is itself the frictionless model's answer: a frictionless tongue on the bed, which
+  a real front, held back by friction at its tip (Dressler 1952; Whitham 1955), does not
+  form.
+* **Time origin**: against both Martin & Moyce series the lag stays within 0.26-0.46 (a
+  difference of time origin, the signature of a release that is not instantaneous).  A
+  fixed release time in seconds would give lags in T = t sqrt(2g/a) in the ratio sqrt(2)
+  between the 1.125 in and 2.25 in columns; the measured lags are about equal.  Against
+  Koshizuka & Oka (whose series starts at T = 0, Z = 1) the lag grows steadily from 0.06:
+  their front is slower, not later.  No time shift is applied to any series: none follows
+  from the experiments' own descriptions that are available to us, and the one published
+  in a validation (Lethe's VOF example, +0.175 in T against Martin & Moyce) is a fitted
+  value for a different solver.
 * **No-slip walls** come closer to the measurements, but only because the sole
   viscosity of the model, the artificial one (nu = alpha h c0 / 8, about 2.5e-3 m^2/s at
   L/dx = 25), then acts on the bed: a thousand times water's, so this is not a friction
   model of the experiments.
-* **Also seen**, not the cause of the gap: the leading particles of the tongue sit up to
-  0.34 (L/25) and 0.5 (L/40) spacings below the bed surface y = 0, and particles cross
-  x = 0 at the left wall: the ghost wall does not hold a thin layer.  The instantaneous
-  release at c0 = 17 m/s leaves the column ringing at its quarter-wave period
-  4L/c0 = 34 ms, the pressure at the bed at x = 0.3 L swinging between about -1.5 and
-  +3.9 kPa (hydrostatic 2.8 kPa) until T = 1; with c0 doubled the front moves by 1-2
-  points only.
+* **Walls** (column "closest"): no fluid particle comes nearer to a wall than 0.27 (L/25)
+  and 0.34 (L/40) spacings with free slip, 0.21 and 0.19 with no slip; shifting stops at
+  half a spacing from a wall (`sph.walls.limit_shift_at_walls`), and what comes nearer is
+  brought there by the flow (the surge's impact on the far wall, the no-slip tongue on the
+  bed).  Without that limit the free-surface particles at the left wall are shifted
+  through it from T = 0.33 and the tongue's tip into the bed (0.9 spacings inside the left
+  wall by T = 3.2 at L/25).
+* **Also seen**, not the cause of the gap: the instantaneous release at c0 = 17 m/s
+  leaves the column ringing at its quarter-wave period 4L/c0 = 34 ms, the pressure at the
+  bed at x = 0.3 L swinging between about -1.6 and +3.9 kPa (hydrostatic 2.9 kPa) until
+  T = 1; with c0 doubled the front moves by 1-2 points only.
 * **Data**: the CSV matches PySPH's digitisation (pysph/examples/db_exp_data.py) point
   for point; an independent digitisation of Martin & Moyce n^2 = 2 (Lethe,
   examples/multiphysics/dam-break) agrees with it to about 2% in Z.
@@ -83,6 +82,14 @@ The criterion (within 8% before the wall impact) is not met at any resolution or
 condition.  Closing the gap needs physics the model lacks (water's viscosity with a
 wall friction law at the bed, or the release itself), not a different post-processing.
 """
+
+
+def code_commit():
+    """The commit of the checkout (``+local changes`` where the package differs from it)."""
+    def git(*argv):
+        return subprocess.run(["git", *argv], cwd=HERE, capture_output=True, text=True).stdout
+    dirty = git("status", "--porcelain", "--", str(HERE.parents[1] / "hybrid_uwx")).strip()
+    return git("rev-parse", "--short", "HEAD").strip() + (" + local changes" if dirty else "")
 
 
 def run(cells, wall, out_root, reuse=False, **extra):
@@ -133,6 +140,16 @@ def deep_front(frames, depth=0.1):
     return np.array(Z)
 
 
+def closest_to_walls(frames, cells):
+    """Least distance of a fluid particle to the left wall, the bed or the right wall over
+    the frames, in spacings L/cells (negative: inside a wall)."""
+    least = np.inf
+    for _, f in frames:
+        x = f["position"][f["kind"] == 0]
+        least = min(least, x[:, 0].min(), x[:, 1].min(), (4 * L - x[:, 0]).min())
+    return least * cells / L
+
+
 def worst(T, Z, data):
     return ", ".join(f"{k}: {100 * np.max(np.abs(e)):.1f}%"
                      for k, (_, e) in front_errors(T, Z, data).items())
@@ -160,12 +177,16 @@ def main():
     marks = {"mm_a1.125in": "o", "mm_a2.25in": "s", "ko": "^"}
     for name, (t, z) in data.items():
         ax.plot(t, z, marks[name], mfc="none", color="k", label=f"experiment {name}")
-    lines = [f"# Dam break surge front ({datetime.date.today()}, {platform.node()})", "",
+    lines = ["# Dam break surge front", "",
+             f"`python validation/dambreak/dambreak.py"
+             f"{' --sensitivity' if args.sensitivity else ''}` on commit {code_commit()}.", "",
              "Martin & Moyce 1952 (columns 1.125 in and 2.25 in) and Koshizuka & Oka 1996, "
              "T = t sqrt(2g/L), Z = x_front/L, points before the wall impact (Z < 4). "
-             "Lag: T_exp - T_sph at the same Z.", "",
-             "| L/dx | walls | particles | wall s | max error vs each series | lag of each series |",
-             "|---|---|---|---|---|---|"]
+             "Lag: T_exp - T_sph at the same Z.  Closest: the least distance of a fluid "
+             "particle to a wall over the frames (every 2.5 ms), in spacings.", "",
+             "| L/dx | walls | particles | wall s | closest | max error vs each series | "
+             "lag of each series |",
+             "|---|---|---|---|---|---|---|"]
     kept = {}
     for cells in args.cells:
         for wall in args.walls:
@@ -173,7 +194,8 @@ def main():
             kept[(cells, wall)] = (T, frames)
             ax.plot(T, Z, "-", label=f"SPH L/dx={cells}, {wall}")
             lines.append(f"| {cells} | {wall} | {summary['n_particles']} | "
-                         f"{summary['wall_s']:.0f} | {worst(T, Z, data)} | {lags(T, Z, data)} |")
+                         f"{summary['wall_s']:.0f} | {closest_to_walls(frames, cells):.2f} | "
+                         f"{worst(T, Z, data)} | {lags(T, Z, data)} |")
             print(lines[-1], flush=True)
     if args.sensitivity:
         cells = args.cells[0]
