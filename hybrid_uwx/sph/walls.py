@@ -10,6 +10,13 @@ truncated or the fit ill-conditioned) and given to the ghosts:
   from the same jump, rho_g = rho_m + (p_g - p_m)/c_m^2;
 * velocity: the wall-normal components reversed (no penetration); the tangential ones kept
   (free slip) or reversed too (no slip), the wall being at rest.
+
+The ghosts' pressure is the fluid's own, about zero where a free surface or a thin layer
+meets the wall, so it does not hold what delta+ shifting pushes there: the shift of a
+free-surface particle is tangential to a normal taken from the indicator gradient, which
+the ghosts tilt towards the wall, and step after step it carries the particle through.
+``limit_shift_at_walls`` therefore stops every shift at half a spacing from the wall
+planes (the place of the first lattice row), and never lets it bring a particle nearer.
 """
 import math
 
@@ -177,3 +184,102 @@ def box_wall_ghosts(lo, hi, dx, layers, walls):
         mirror[t, a] = 2 * hi[a] - pos[t, a]
         flip[t, a] = -1
     return pos, mirror, flip
+
+
+# ----------------------------------------------------------------------------------------
+# Walls that hold: shifting never carries the first fluid layer nearer than half a spacing
+#
+# The wall surface seen by a fluid particle is made of the reflection planes of the face
+# ghosts in its neighbour list (a face ghost is mirrored across one plane; corner ghosts,
+# mirrored across a corner point, carry no plane of their own).  Its distance to the wall
+# is the least signed distance to those planes, which for the box's convex interior is the
+# distance to the nearest face.  The first row of the fluid lattice sits half a spacing,
+# r0 = h / (2 h/dx), from the wall (the particle's own cell of fluid ends at the wall).
+
+# most distinct wall planes near one particle (a 3D box corner has three)
+MAX_PLANES = 6
+
+
+def wall_planes(position, mirror, flip, kind, wall_kind, src, img_sign, img_pos):
+    """Reflection plane of every source row (particles, then images): whether the row is a
+    face ghost (N,), a point on its plane (N, 3) and the plane's unit normal into the fluid
+    (N, 3).  A ghost's plane lies halfway between it and its mirror point, normal to the
+    segment; an image carries its source's plane, reflected or translated with it."""
+    n, dim = position.shape
+    faces = (kind == wall_kind) & ((flip < 0.0).sum(axis=1) == 1)
+    centre = np.zeros((n, 3))
+    normal = np.zeros((n, 3))
+    gap = mirror[faces] - position[faces]
+    centre[faces, :dim] = position[faces] + 0.5 * gap
+    normal[faces, :dim] = gap / np.linalg.norm(gap, axis=1)[:, None]
+    half_gap = np.zeros((n, 3))
+    half_gap[faces, :dim] = 0.5 * gap
+    sign = np.ones((src.size, 3))
+    sign[:, :dim] = img_sign
+    img_centre = np.zeros((src.size, 3))
+    img_centre[:, :dim] = img_pos
+    img_centre += half_gap[src] * sign
+    return (np.concatenate([faces, faces[src]]), np.concatenate([centre, img_centre]),
+            np.concatenate([normal, normal[src] * sign]))
+
+
+@njit(cache=True)
+def _near_planes(i, neighbours, x, is_face, centre, normal, reach, plane_normal,
+                 plane_distance):
+    """The distinct wall planes of the face ghosts in ``neighbours`` nearer to x_i than
+    ``reach``: their normals and signed distances into ``plane_normal`` (MAX_PLANES, 3)
+    and ``plane_distance`` (MAX_PLANES,); returns how many."""
+    count = 0
+    for j in neighbours:
+        if not is_face[j]:
+            continue
+        d = ((x[i, 0] - centre[j, 0]) * normal[j, 0] + (x[i, 1] - centre[j, 1]) * normal[j, 1]
+             + (x[i, 2] - centre[j, 2]) * normal[j, 2])
+        if d >= reach:
+            continue
+        known = False
+        for k in range(count):
+            same = (plane_normal[k, 0] * normal[j, 0] + plane_normal[k, 1] * normal[j, 1]
+                    + plane_normal[k, 2] * normal[j, 2])
+            if same > 1.0 - 1e-9 and abs(plane_distance[k] - d) <= 1e-9 * reach:
+                known = True
+                break
+        if known or count == MAX_PLANES:
+            continue
+        for a in range(3):
+            plane_normal[count, a] = normal[j, a]
+        plane_distance[count] = d
+        count += 1
+    return count
+
+
+@njit(cache=True, parallel=True)
+def limit_shift_at_walls(targets, offsets, neighbours, x, is_face, centre, normal,
+                         half_spacing, shift):
+    """Cut the shifting displacements ``shift`` (nt, d) of the targets, in place, so that
+    no shift brings a particle nearer to a wall plane than r0 = ``half_spacing`` (nt,), nor
+    nearer still if it is already: along each plane's normal n the component s.n is raised
+    to at least min(0, r0 - d), d the particle's distance to the plane.  It is the
+    free-surface rule of delta+ shifting (Sun et al. 2017, CMAME 315:25: no shift along the
+    surface normal) applied at the wall on the wall's side only: shifting regularises the
+    particles towards the lattice that the ghosts continue, whose first row is at r0, and a
+    shift away from the wall is kept.  Without it, the tangential shift of a free-surface
+    particle at a wall (its normal, from the indicator gradient, tilted towards the ghosts)
+    carries it into the wall, where the ghosts' free-surface pressure does not push it
+    back.  Positions only: mass, momentum and energy are untouched."""
+    dim = shift.shape[1]
+    for t in prange(targets.shape[0]):
+        plane_normal = np.empty((MAX_PLANES, 3))
+        plane_distance = np.empty(MAX_PLANES)
+        r0 = half_spacing[t]
+        # planes the shift (at most a fraction of a spacing) could bring within r0
+        count = _near_planes(targets[t], neighbours[offsets[t]:offsets[t + 1]], x, is_face,
+                             centre, normal, 2.0 * r0 + 1e-300, plane_normal, plane_distance)
+        for k in range(count):
+            along = 0.0
+            for c in range(dim):
+                along += shift[t, c] * plane_normal[k, c]
+            least = min(0.0, r0 - plane_distance[k])
+            if along < least:
+                for c in range(dim):
+                    shift[t, c] += (least - along) * plane_normal[k, c]
