@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import hybrid_uwx
-from hybrid_uwx.cases.dambreak_2d import surge_front
+from hybrid_uwx.cases.dambreak_2d import connected_front, surge_front
 from hybrid_uwx.cases.sph_common import lattice
 from hybrid_uwx.io.fields import read_fields
 from hybrid_uwx.reference.dambreak import front_errors, front_lags, surge_front_data
@@ -29,7 +29,9 @@ def front(tmp_path, cells):
     case = hybrid_uwx.load_case("dambreak-2d", {"dx": L / cells, "t_end": 0.25,
                                                 "checkpoint_every_s": 0.0})
     hybrid_uwx.run(case, out=tmp_path / f"L{cells}", quiet=True)
-    return surge_front(read_fields(tmp_path / f"L{cells}" / "fields.xdmf"), L)
+    frames = list(read_fields(tmp_path / f"L{cells}" / "fields.xdmf"))
+    T, Z = surge_front(frames, L)
+    return T, Z, connected_front(frames, L)
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +60,7 @@ def test_front_lag_of_a_shifted_series_is_the_shift():
 
 
 def test_dambreak_surge_front_is_not_behind_the_measurements(fronts):
-    T28, Z28 = fronts[28]
+    T28, Z28, _ = fronts[28]
     data = surge_front_data()
     for name, (t, err) in front_errors(T28, Z28, data).items():
         z_exp = np.interp(t, *data[name])
@@ -67,19 +69,24 @@ def test_dambreak_surge_front_is_not_behind_the_measurements(fronts):
         assert np.all(z_sph >= z_exp - 1.0 / 28), name
 
 
+@pytest.mark.xfail(strict=True, reason="with the walls holding (shifting limited at half a "
+                   "spacing from them) the L/20 and L/28 fronts part by more than two coarse "
+                   "spacings between T = 2 and the impact: 0.126 L for the leading particle, "
+                   "0.103 L for the connected body (0.035 L before the fix); the tongue's tip "
+                   "is a chain of single particles on the bed")
 def test_dambreak_surge_front_converges(fronts):
-    (T20, Z20), (T28, Z28) = fronts[20], fronts[28]
+    (T20, _, Z20), (T28, lead28, Z28) = fronts[20], fronts[28]
     # self-convergence before the wall impact: the gap between L/20 and L/28 stays within
-    # three coarse spacings of front position.  The front is the leading particle, and
-    # from T = 2 the tip of the tongue is a chain of single particles on the bed, slower
-    # than the body behind it, which the body overtakes at a time that depends on dx: the
-    # gap peaks at 2.5 coarse spacings (T = 2.35) and is 0.1 by T = 2.6
+    # two coarse spacings of front position (the front is located to one particle).  The
+    # front of the connected body: from T = 2 the tip of the tongue is a chain of single
+    # particles on the bed, slower than the body behind it, which overtakes it at a time
+    # that depends on dx (the leading particle's front then jumps by 2.5 coarse spacings)
     before = Z28 < 3.9
     gap = np.abs(np.interp(T28[before], T20, Z20) - Z28[before])
     print("max |Z(L/20) - Z(L/28)| =", gap.max())
-    assert gap.max() < 3.0 / 20
-    # the front only advances (to within half a spacing of particle jitter)
-    assert np.all(np.diff(Z28) > -0.5 / 28)
+    assert gap.max() < 2.0 / 20
+    # the leading particle only advances (to within half a spacing of particle jitter)
+    assert np.all(np.diff(lead28) > -0.5 / 28)
 
 
 @pytest.mark.xfail(strict=True, reason="issue 2 criterion (8 %) not met: the free-slip SPH "
@@ -87,7 +94,7 @@ def test_dambreak_surge_front_converges(fronts):
                    "and 25.8-30.0 % at L/dx = 40 against Martin & Moyce (1.125 and 2.25 in) and "
                    "Koshizuka & Oka (validation/dambreak/RESULTS.md)")
 def test_dambreak_surge_front_within_8_percent_of_the_measurements(fronts):
-    T28, Z28 = fronts[28]
+    T28, Z28, _ = fronts[28]
     worst = {name: np.max(np.abs(err)) for name, (_, err) in front_errors(T28, Z28).items()}
     print("max relative error:", worst)
     assert max(worst.values()) <= 0.08

@@ -2,6 +2,8 @@
 (open top).  Reference data: surge-front position x/L against t sqrt(2g/L) of Martin &
 Moyce (1952) and Koshizuka & Oka (1996), in hybrid_uwx/reference/data."""
 import numpy as np
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
 
 from ..errors import UserError
 from .sph_common import hydrostatic_density, lattice, tank_solver
@@ -42,3 +44,22 @@ def surge_front(frames, column_width, gravity=9.81):
         T.append(t * np.sqrt(2 * gravity / column_width))
         Z.append((x + half).max() / column_width)
     return np.array(T), np.array(Z)
+
+
+def connected_front(frames, column_width, link=1.5):
+    """Z = x_front / L of the largest connected set of fluid particles (links shorter than
+    ``link`` spacings), the edge half a spacing ahead of its leading particle: a front
+    that ignores particles detached ahead of the body (a chain of single particles along
+    the bed included)."""
+    Z = []
+    for _, f in frames:
+        fluid = f["kind"] == 0
+        x = f["position"][fluid][:, :2]
+        half = 0.5 * np.sqrt(f["mass"][fluid] / f["density"][fluid])
+        tree = cKDTree(x)
+        graph = tree.sparse_distance_matrix(tree, link * 2 * half.max(),
+                                            output_type="coo_matrix")
+        _, label = connected_components(graph, directed=False)
+        body = label == np.argmax(np.bincount(label))
+        Z.append((x[body, 0] + half[body]).max() / column_width)
+    return np.array(Z)

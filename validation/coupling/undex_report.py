@@ -26,6 +26,11 @@ of the committed UNDEX.md:
         --set t_end=1e-4 --out runs/coupled_wall    # rigid wall at 8 r0, FV 1 mm
     hybrid-uwx run undex-axisym --set gauge_standoffs=7,9 --set t_end=1.46e-4 \
         --out runs/axisym_sph                           # pure SPH 1 mm, same gauges
+    hybrid-uwx run undex-coupled-axisym --set fv_dx=0.001 --set gauge_standoffs=7,9,15,25 \
+        --set t_end=2.7e-4 --set fv_scheme=mc-rk2 --out runs/coupled_fv1_mc
+    hybrid-uwx run undex-coupled-axisym --set fv_dx=0.001 --set gauge_standoffs=7,9,15,25 \
+        --set t_end=2.7e-4 --set fv_scheme=weno5-rk3 --out runs/coupled_fv1_weno
+                                # SPH 7 r0 at 1 mm, FV 1 mm to 27 r0, both FV schemes
 
 Writes UNDEX.md beside this file (or ``--out``).  Tolerances (the issue's acceptance):
 peaks 3 % and arrivals 1 % at 7 and 9 r0, peaks 5 % at 15 and 25 r0.

@@ -20,10 +20,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 import hybrid_uwx
+from hybrid_uwx.cases.dambreak_2d import connected_front as package_connected_front
 from hybrid_uwx.cases.dambreak_2d import surge_front
 from hybrid_uwx.io.fields import read_fields
 from hybrid_uwx.reference.dambreak import front_errors, front_lags, surge_front_data
@@ -108,19 +107,9 @@ def run(cells, wall, out_root, reuse=False, **extra):
 
 
 def connected_front(frames, link=1.5):
-    """Leading edge of the largest connected set of fluid particles (links shorter than
-    ``link`` spacings): a front that ignores particles detached ahead of the body."""
-    Z = []
-    for _, f in frames:
-        fluid = f["kind"] == 0
-        x = f["position"][fluid][:, :2]
-        half = 0.5 * np.sqrt(f["mass"][fluid] / f["density"][fluid])
-        tree = cKDTree(x)
-        graph = tree.sparse_distance_matrix(tree, link * 2 * half.max(), output_type="coo_matrix")
-        _, label = connected_components(graph, directed=False)
-        body = label == np.argmax(np.bincount(label))
-        Z.append((x[body, 0] + half[body]).max() / L)
-    return np.array(Z)
+    """Leading edge of the largest connected set of fluid particles
+    (``cases.dambreak_2d.connected_front``)."""
+    return package_connected_front(frames, L, link)
 
 
 def deep_front(frames, depth=0.1):
