@@ -6,6 +6,9 @@ import pytest
 import hybrid_uwx
 from hybrid_uwx.driver import run
 
+# about a minute on a loaded two-core machine: with the validations
+pytestmark = pytest.mark.slow
+
 # SPH and FV at 2 mm, the band inside 0.12 m, the grid's outer faces at 0.14 m: by 120 us
 # the shock (0.17 m from the charge) has left through them
 CASE = {"dx": 0.002, "fv_dx": 0.002, "sph_radius": 0.12, "fv_extent": 0.14,
