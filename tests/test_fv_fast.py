@@ -8,7 +8,8 @@ from hybrid_uwx.eos.core import MIE_GRUNEISEN, mie_gruneisen_params
 from hybrid_uwx.fv import Boundary, FVSolver, box_mesh, line_mesh
 from hybrid_uwx.fv.shocktube import make_shocktube
 from fv_reference_loop import ReferenceLoop
-from test_fv_geometry import MATERIALS, MESHES, _simple_wave
+from test_fv_geometry import (MATERIALS, MESHES, _simple_wave, rest_solver,
+                              spherical_pulse_error)
 from test_fv_shocktube import RESOLUTIONS, _contact_window, _observed_order
 
 
@@ -118,29 +119,8 @@ def test_hancock_smooth_simple_wave_converges_at_second_order():
 
 def test_hancock_spherical_acoustic_pulse_converges_at_second_order():
     """As the SSP-RK2 test in test_fv_geometry: the predictor carries the 2 u/r terms."""
-    gamma, rho0, c0 = 1.4, 1.0, 1.0
-    p0 = rho0 * c0 ** 2 / gamma
-    amp, r_c, w, t_end = 1e-5, 0.35, 0.1, 0.3
-
-    def g(s):
-        return amp * w * np.exp(-((s - r_c) / w) ** 2)
-
-    def exact(r, t):
-        s = r - c0 * t
-        dg = -2.0 * (s - r_c) / w ** 2 * g(s)
-        return rho0 + rho0 * dg / r / c0, dg / r - g(s) / r ** 2, p0 + rho0 * c0 * dg / r
-
     cells = (200, 400, 800)
-    errors = []
-    for n in cells:
-        mesh = line_mesh(0.0, 1.0, n, geometry="spherical")
-        r = mesh.cell_positions()[:, 0]
-        rho, u, p = exact(r, 0.0)
-        bcs = {(0, 0): Boundary("symmetry"), (0, 1): Boundary("outflow")}
-        solver = FVSolver(mesh, IDEAL_GAS, ideal_gas_params(gamma), rho, u[:, None], p,
-                          boundaries=bcs, cfl=0.8, time_scheme="hancock")
-        solver.run(t_end)
-        errors.append(np.mean(np.abs(solver.fields()["pressure"] - exact(r, t_end)[2])))
+    errors = [spherical_pulse_error(n, cfl=0.8, time_scheme="hancock") for n in cells]
     order = _observed_order(cells, errors)
     print(f"hancock spherical pulse: L1(p) {errors} order {order:.3f}")
     assert order >= 1.8
@@ -151,19 +131,7 @@ def test_hancock_spherical_acoustic_pulse_converges_at_second_order():
 @pytest.mark.parametrize("material", [m if k == 0 else pytest.param(m, marks=pytest.mark.slow)
                                       for k, m in enumerate(sorted(MATERIALS))])
 def test_hancock_uniform_state_at_rest_stays_exactly_at_rest(mesh_name, material):
-    mesh = MESHES[mesh_name]()
-    kind, params, rho0, p0 = MATERIALS[material]
-    n = mesh.n_cells
-    kinds = ["symmetry", "nonreflecting", "wall"]
-    bcs = {}
-    for axis in range(mesh.ndim):
-        for side in (0, 1):
-            k = kinds[(axis + side) % 3]
-            if mesh.geometry != "planar" and axis == 0 and side == 0:
-                k = "symmetry"
-            bcs[(axis, side)] = Boundary(k, state=(rho0, (0, 0, 0), p0))
-    solver = FVSolver(mesh, kind, params, np.full(n, rho0), np.zeros((n, 3)),
-                      np.full(n, p0), boundaries=bcs, time_scheme="hancock")
+    mesh, solver = rest_solver(mesh_name, material, time_scheme="hancock")
     before = solver.get_state()["U"].copy()
     for _ in range(10):
         solver.advance(solver.stable_dt())

@@ -32,11 +32,9 @@ MATERIALS = {
 }
 
 
-@pytest.mark.parametrize("mesh_name", sorted(MESHES))
-@pytest.mark.parametrize("material", sorted(MATERIALS))
-def test_uniform_state_at_rest_stays_exactly_at_rest(mesh_name, material):
-    """The well-balanced p dA/V source: no velocity appears, bit for bit, axis cells included,
-    with wall, symmetry and non-reflecting sides."""
+def rest_solver(mesh_name, material, **options):
+    """(mesh, solver) of a uniform state at rest on ``MESHES[mesh_name]`` with wall,
+    symmetry and non-reflecting sides (symmetry on the axis or centre)."""
     mesh = MESHES[mesh_name]()
     kind, params, rho0, p0 = MATERIALS[material]
     n = mesh.n_cells
@@ -48,8 +46,46 @@ def test_uniform_state_at_rest_stays_exactly_at_rest(mesh_name, material):
             if mesh.geometry != "planar" and axis == 0 and side == 0:
                 k = "symmetry"  # the axis / centre
             bcs[(axis, side)] = Boundary(k, state=(rho0, (0, 0, 0), p0))
-    solver = FVSolver(mesh, kind, params, np.full(n, rho0), np.zeros((n, 3)),
-                      np.full(n, p0), boundaries=bcs)
+    return mesh, FVSolver(mesh, kind, params, np.full(n, rho0), np.zeros((n, 3)),
+                          np.full(n, p0), boundaries=bcs, **options)
+
+
+def spherical_pulse_error(n, t_end=0.3, **options):
+    """L1 pressure error at t_end of the linear outgoing spherical wave from a potential
+    phi = g(r - ct)/r on n cells of [0, 1]: p' = rho0 c g'/r, u = g'/r - g/r^2 (Lighthill
+    1978, Waves in Fluids, section 1.11), amplitude 1e-5 so the nonlinear error (~1e-10)
+    stays far below the discretisation error; ``options`` go to the solver."""
+    gamma, rho0, c0 = 1.4, 1.0, 1.0
+    p0 = rho0 * c0 ** 2 / gamma
+    amp, r_c, w = 1e-5, 0.35, 0.1
+
+    def g(s):
+        return amp * w * np.exp(-((s - r_c) / w) ** 2)
+
+    def dg(s):
+        return -2.0 * (s - r_c) / w ** 2 * g(s)
+
+    def exact(r, t):
+        s = r - c0 * t
+        dp = rho0 * c0 * dg(s) / r
+        return rho0 + dp / c0 ** 2, dg(s) / r - g(s) / r ** 2, p0 + dp
+
+    mesh = line_mesh(0.0, 1.0, n, geometry="spherical")
+    r = mesh.cell_positions()[:, 0]
+    rho, u, p = exact(r, 0.0)
+    bcs = {(0, 0): Boundary("symmetry"), (0, 1): Boundary("outflow")}
+    solver = FVSolver(mesh, IDEAL_GAS, ideal_gas_params(gamma), rho, u[:, None], p,
+                      boundaries=bcs, **options)
+    solver.run(t_end)
+    return np.mean(np.abs(solver.fields()["pressure"] - exact(r, t_end)[2]))
+
+
+@pytest.mark.parametrize("mesh_name", sorted(MESHES))
+@pytest.mark.parametrize("material", sorted(MATERIALS))
+def test_uniform_state_at_rest_stays_exactly_at_rest(mesh_name, material):
+    """The well-balanced p dA/V source: no velocity appears, bit for bit, axis cells included,
+    with wall, symmetry and non-reflecting sides."""
+    mesh, solver = rest_solver(mesh_name, material)
     before = solver.get_state()["U"].copy()
     for _ in range(10):
         solver.advance(solver.stable_dt())
@@ -131,36 +167,9 @@ def test_smooth_simple_wave_converges_at_second_order(stretch):
 
 
 def test_spherical_acoustic_pulse_converges_at_second_order():
-    """Linear outgoing spherical wave from a potential phi = g(r - ct)/r: p' = rho0 c g'/r,
-    u = g'/r - g/r^2 (Lighthill 1978, Waves in Fluids, section 1.11), amplitude 1e-5 so the
-    nonlinear error (~1e-10) stays far below the discretisation error."""
-    gamma, rho0, c0 = 1.4, 1.0, 1.0
-    p0 = rho0 * c0 ** 2 / gamma
-    amp, r_c, w, t_end = 1e-5, 0.35, 0.1, 0.3
-
-    def g(s):
-        return amp * w * np.exp(-((s - r_c) / w) ** 2)
-
-    def dg(s):
-        return -2.0 * (s - r_c) / w ** 2 * g(s)
-
-    def exact(r, t):
-        s = r - c0 * t
-        dp = rho0 * c0 * dg(s) / r
-        return rho0 + dp / c0 ** 2, dg(s) / r - g(s) / r ** 2, p0 + dp
-
+    """The linear spherical wave of ``spherical_pulse_error``."""
     cells = (200, 400, 800)  # 20-80 cells per pulse width: the asymptotic range of MC
-    errors = []
-    for n in cells:
-        mesh = line_mesh(0.0, 1.0, n, geometry="spherical")
-        r = mesh.cell_positions()[:, 0]
-        rho, u, p = exact(r, 0.0)
-        bcs = {(0, 0): Boundary("symmetry"), (0, 1): Boundary("outflow")}
-        solver = FVSolver(mesh, IDEAL_GAS, ideal_gas_params(gamma), rho, u[:, None], p,
-                          boundaries=bcs, limiter="mc")
-        solver.run(t_end)
-        _, _, p_exact = exact(r, t_end)
-        errors.append(np.mean(np.abs(solver.fields()["pressure"] - p_exact)))
+    errors = [spherical_pulse_error(n, limiter="mc") for n in cells]
     order = np.polyfit(np.log(1.0 / np.asarray(cells)), np.log(errors), 1)[0]
     print(f"spherical acoustic pulse: L1(p) {errors} order {order:.3f}")
     assert order >= 1.8

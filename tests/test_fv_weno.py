@@ -8,7 +8,8 @@ import pytest
 from hybrid_uwx.eos import IDEAL_GAS, ideal_gas_params
 from hybrid_uwx.fv import Boundary, FVSolver, box_mesh, line_mesh
 from hybrid_uwx.fv.shocktube import make_shocktube
-from test_fv_geometry import MATERIALS, MESHES, _simple_wave
+from test_fv_geometry import (MATERIALS, MESHES, _simple_wave, rest_solver,
+                              spherical_pulse_error)
 from test_fv_shocktube import RESOLUTIONS, _contact_window, _observed_order
 
 WENO = {"limiter": "weno5", "time_scheme": "rk3"}
@@ -100,33 +101,12 @@ def test_weno_smooth_simple_wave_converges_at_third_order():
 
 def test_weno_spherical_acoustic_pulse_converges_at_second_order():
     """The geometric source (cell-centre pressure on the area difference) is second order:
-    so is the spherical scheme, with a smaller error than MUSCL at the same cells."""
-    gamma, rho0, c0 = 1.4, 1.0, 1.0
-    p0 = rho0 * c0 ** 2 / gamma
-    amp, r_c, w, t_end = 1e-5, 0.35, 0.1, 0.3
-
-    def g(s):
-        return amp * w * np.exp(-((s - r_c) / w) ** 2)
-
-    def exact(r, t):
-        s = r - c0 * t
-        dg = -2.0 * (s - r_c) / w ** 2 * g(s)
-        return rho0 + rho0 * dg / r / c0, dg / r - g(s) / r ** 2, p0 + rho0 * c0 * dg / r
-
-    def error(n, **kw):
-        mesh = line_mesh(0.0, 1.0, n, geometry="spherical")
-        r = mesh.cell_positions()[:, 0]
-        rho, u, p = exact(r, 0.0)
-        bcs = {(0, 0): Boundary("symmetry"), (0, 1): Boundary("outflow")}
-        solver = FVSolver(mesh, IDEAL_GAS, ideal_gas_params(gamma), rho, u[:, None], p,
-                          boundaries=bcs, cfl=0.5, **kw)
-        solver.run(t_end)
-        return np.mean(np.abs(solver.fields()["pressure"] - exact(r, t_end)[2]))
-
+    so is the spherical scheme, with a smaller error than MUSCL at the same cells
+    (``test_fv_geometry.spherical_pulse_error``)."""
     cells = (100, 200, 400)
-    errors = [error(n, **WENO) for n in cells]
+    errors = [spherical_pulse_error(n, cfl=0.5, **WENO) for n in cells]
     order = _observed_order(cells, errors)
-    mc = error(cells[0])
+    mc = spherical_pulse_error(cells[0], cfl=0.5)
     print(f"weno5-rk3 spherical pulse: L1(p) {errors} order {order:.3f}; mc-rk2 {mc:.3e}")
     assert order >= 1.8
     assert errors[0] < mc
@@ -136,19 +116,7 @@ def test_weno_spherical_acoustic_pulse_converges_at_second_order():
 def test_weno_uniform_state_at_rest_stays_exactly_at_rest(mesh_name):
     """The reconstruction works on differences from the cell's own state: a uniform state
     has faces equal to the cells, and the well-balanced source keeps it exact."""
-    mesh = MESHES[mesh_name]()
-    kind, params, rho0, p0 = MATERIALS[sorted(MATERIALS)[0]]
-    n = mesh.n_cells
-    kinds = ["symmetry", "nonreflecting", "wall"]
-    bcs = {}
-    for axis in range(mesh.ndim):
-        for side in (0, 1):
-            k = kinds[(axis + side) % 3]
-            if mesh.geometry != "planar" and axis == 0 and side == 0:
-                k = "symmetry"
-            bcs[(axis, side)] = Boundary(k, state=(rho0, (0, 0, 0), p0))
-    solver = FVSolver(mesh, kind, params, np.full(n, rho0), np.zeros((n, 3)),
-                      np.full(n, p0), boundaries=bcs, **WENO)
+    mesh, solver = rest_solver(mesh_name, sorted(MATERIALS)[0], **WENO)
     before = solver.get_state()["U"].copy()
     for _ in range(10):
         solver.advance(solver.stable_dt())

@@ -211,8 +211,8 @@ class FVSolver:
                 step[1 + axis] += weight * dt * net[v]
         step[self.ndim + 1] += weight * dt * net[4]
 
-    def _advance_rk2(self, dt):
-        """SSP-RK2 (Heun) in Shu-Osher form: U1 = U + dt L(U); U = U/2 + (U1 + dt L(U1))/2."""
+    def _first_stage(self, dt, weight):
+        """U1 = U + dt L(U), the ghosts at t: the first stage of both RK schemes."""
         axes = range(self.ndim)
         last = self.ndim - 1
         if not self._w_fresh:
@@ -220,38 +220,33 @@ class FVSolver:
         self._fill_ghosts(self.time, axes)
         for d in axes:
             self._sweep(d, self.U, self.U, self._U1, 0.0, 1.0, dt, d == 0, d == last, False,
-                        0.5)
+                        weight)
+
+    def _later_stage(self, stage, t_stage, target, a, b, dt, weight):
+        """target = a U + b (stage + dt L(stage)), a = 1 - b, the ghosts at the stage's
+        time t_stage, after the stage hook has seen the stage value."""
+        axes = range(self.ndim)
+        last = self.ndim - 1
         if self.stage_hook is not None:
-            self.stage_hook(self._U1, self.time + dt)
-        self._primitives(self._U1)
-        self._fill_ghosts(self.time + dt, axes)
+            self.stage_hook(stage, t_stage)
+        self._primitives(stage)
+        self._fill_ghosts(t_stage, axes)
         for d in axes:
-            self._sweep(d, self._U1, self.U, self.U, 0.5, 0.5, dt, d == 0, d == last, False,
-                        0.5)
+            self._sweep(d, stage, self.U, target, a, b, dt, d == 0, d == last, False, weight)
+
+    def _advance_rk2(self, dt):
+        """SSP-RK2 (Heun) in Shu-Osher form: U1 = U + dt L(U); U = U/2 + (U1 + dt L(U1))/2."""
+        self._first_stage(dt, 0.5)
+        self._later_stage(self._U1, self.time + dt, self.U, 0.5, 0.5, dt, 0.5)
 
     def _advance_rk3(self, dt):
         """SSP-RK3 in Shu-Osher form: U1 = U + dt L(U); U2 = 3/4 U + 1/4 (U1 + dt L(U1));
         U = 1/3 U + 2/3 (U2 + dt L(U2)); the stage values U1 and U2 stand at t + dt and
-        t + dt/2."""
-        axes = range(self.ndim)
-        last = self.ndim - 1
-        if not self._w_fresh:
-            self._primitives(self.U)
-        self._fill_ghosts(self.time, axes)
-        for d in axes:
-            self._sweep(d, self.U, self.U, self._U1, 0.0, 1.0, dt, d == 0, d == last, False,
-                        1.0 / 6.0)
-        # (stage value, its time, output, a, b, weight of its L in the step: 1/6 1/6 2/3)
-        stages = ((self._U1, self.time + dt, self._U2, 0.75, 0.25, 1.0 / 6.0),
-                  (self._U2, self.time + 0.5 * dt, self.U, 1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0))
-        for stage, t_stage, target, a, b, weight in stages:
-            if self.stage_hook is not None:
-                self.stage_hook(stage, t_stage)
-            self._primitives(stage)
-            self._fill_ghosts(t_stage, axes)
-            for d in axes:
-                self._sweep(d, stage, self.U, target, a, b, dt, d == 0, d == last, False,
-                            weight)
+        t + dt/2, and the weights of L in the step are 1/6, 1/6 and 2/3."""
+        self._first_stage(dt, 1.0 / 6.0)
+        self._later_stage(self._U1, self.time + dt, self._U2, 0.75, 0.25, dt, 1.0 / 6.0)
+        self._later_stage(self._U2, self.time + 0.5 * dt, self.U, 1.0 / 3.0, 2.0 / 3.0, dt,
+                          2.0 / 3.0)
 
     def _advance_hancock(self, dt):
         """Split MUSCL-Hancock: one predictor-corrector sweep per direction, the order
