@@ -10,7 +10,7 @@ from hybrid_uwx.fv.shocktube import make_shocktube
 from fv_reference_loop import ReferenceLoop
 from test_fv_geometry import (MATERIALS, MESHES, _simple_wave, rest_solver,
                               spherical_pulse_error)
-from test_fv_shocktube import RESOLUTIONS, _contact_window, _observed_order
+from test_fv_shocktube import RESOLUTIONS, _observed_order, assert_contact_within_one_percent
 
 
 def _blast(mesh, kind, params, rho0, p0, **kw):
@@ -86,16 +86,7 @@ def test_hancock_no_oscillation_above_one_percent_at_contact(preset):
     solver = FVSolver(s.mesh, s.kind, s.params, rho, vel, p, boundaries=s.boundaries,
                       cfl=0.9, time_scheme="hancock")
     solver.run(case.t_end)
-    f = solver.fields()
-    x = f["position"][:, 0]
-    window, star = _contact_window(case, x)
-    window &= np.abs(x - (case.x0 + star.velocity * case.t_end)) < 20 * (x[1] - x[0])
-    assert np.max(np.abs(f["pressure"][window] - star.pressure)) <= 0.01 * star.pressure
-    assert np.max(np.abs(f["velocity"][window, 0] - star.velocity)) <= 0.01 * abs(star.velocity)
-    lo = min(star.density_left, star.density_right)
-    hi = max(star.density_left, star.density_right)
-    d = f["density"][window]
-    assert d.min() >= lo - 0.01 * (hi - lo) and d.max() <= hi + 0.01 * (hi - lo)
+    assert_contact_within_one_percent(case, solver.fields())
 
 
 def test_hancock_smooth_simple_wave_converges_at_second_order():

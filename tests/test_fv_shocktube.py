@@ -35,6 +35,20 @@ def _contact_window(case, x):
     return (x > tail + 4 * dx) & (x < shock - 4 * dx), star
 
 
+def assert_contact_within_one_percent(case, f):
+    """Within 20 cells of the contact, clear of the fan tail and the shock: p and u within
+    1 % of p*, u*, the density within 1 % of the contact jump outside [rho*_R, rho*_L]."""
+    x = f["position"][:, 0]
+    window, star = _contact_window(case, x)
+    window &= np.abs(x - (case.x0 + star.velocity * case.t_end)) < 20 * (x[1] - x[0])
+    assert np.max(np.abs(f["pressure"][window] - star.pressure)) <= 0.01 * star.pressure
+    assert np.max(np.abs(f["velocity"][window, 0] - star.velocity)) <= 0.01 * abs(star.velocity)
+    lo = min(star.density_left, star.density_right)
+    hi = max(star.density_left, star.density_right)
+    d = f["density"][window]
+    assert d.min() >= lo - 0.01 * (hi - lo) and d.max() <= hi + 0.01 * (hi - lo)
+
+
 @pytest.mark.parametrize("preset", ["sod", "water"])
 def test_density_l1_error_converges_at_order_08(preset):
     errors = []
