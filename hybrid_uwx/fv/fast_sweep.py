@@ -2,15 +2,16 @@
 stage update of one grid line in one pass, with no face or residual temporaries.
 
 A sweep in direction d walks every line of cells along d (lines run in parallel: each line
-writes only its own cells) with a rolling window of three cells in registers: the limited
-slopes and face values of a cell are computed once, the face flux once, and the cell's update
-is written as soon as both of its faces are known.  Velocities are taken in the face frame
+writes only its own cells) with a rolling window of three cells in registers (five for
+WENO5, ``_weno_faces``): the face values of a cell are computed once, the face flux once,
+and the cell's update is written as soon as both of its faces are known.  Velocities are taken in the face frame
 (normal, two tangential), and the flux of ``flux.py`` sees them with the normal n = (1, 0, 0).
 
-Two time schemes use it (``solver.py``):
+Three time schemes use it (``solver.py``):
 
-* unsplit SSP-RK2: per stage one sweep per direction; the first writes the residual R, the
-  last adds its part and writes the stage value a U0 + b (U + dt R) directly;
+* unsplit SSP-RK2 and SSP-RK3: per stage one sweep per direction; the first writes the
+  residual R, the last adds its part and writes the stage value a U0 + b (U + dt R)
+  directly;
 * dimensionally split MUSCL-Hancock (van Leer 1979; Toro 2009 section 14.4): per direction one
   sweep whose face values are advanced by half a step with the primitive quasi-linear form,
   W_t = -(A(W) dW/dx)/dx - geometric term, before the flux,

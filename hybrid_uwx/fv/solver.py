@@ -1,10 +1,11 @@
 """The structured compressible FV solver (``hybrid_uwx.core.protocol.Solver`` protocol).
 
 Euler equations in conservative variables (rho, rho u, E) on any ``StructuredMesh``: MUSCL
-reconstruction of (rho, u, rho e) with a TVD limiter (or WENO5-Z), HLLC (or Rusanov) fluxes through the
-EOS dispatch of ``hybrid_uwx.eos`` (any ``kind``), well-balanced geometric sources, ghost-cell
-boundaries (``boundary.py``).  One material per solver.  Two second-order time schemes, both
-through the fused line sweeps of ``fast_sweep.py``:
+reconstruction of (rho, u, rho e) with a TVD limiter, or WENO5-Z on the conservative
+differences from each cell, HLLC (or Rusanov) fluxes through the EOS dispatch of
+``hybrid_uwx.eos`` (any ``kind``), well-balanced geometric sources, ghost-cell boundaries
+(``boundary.py``).  One material per solver.  Three time schemes, all through the fused
+line sweeps of ``fast_sweep.py``:
 
 * ``"rk2"`` (default): unsplit SSP-RK2 (Heun) on the semi-discrete system, CFL on the sum over
   directions of (|u_d| + c)/dx_d;
