@@ -21,14 +21,13 @@ from ..coupling.coupled import CoupledSolver
 from ..errors import UserError
 from ..fv.boundary import Boundary
 from ..fv.mesh import StructuredMesh
-from ..fv.solver import FVSolver
 from ..reference.empirical import TNT_DENSITY, charge_radius
 from ..sph.charge import place_charge
 from ..sph.particles import make_particles
 from ..sph.solver import SPHConfig, SPHSolver
 from .undex_1d import SCALES_NOTE, scales, standoffs, summarize  # noqa: F401  (case hooks)
 from .undex_3d import DIRECTIONS, PRODUCTS, WATER, materials
-from .undex_coupled_axisym import GHOST_CELLS, _edges, far_boundary
+from .undex_coupled_axisym import GHOST_CELLS, _edges, far_boundary, water_at_rest
 from .undex_coupled_axisym import gauge_points as axisym_gauge_points
 from .undex_coupled_axisym import check as check_coupled
 
@@ -111,21 +110,14 @@ def build_fv(case, mats, halves):
         else:
             edges.append(_edges(-extent, hi, -fine, min(fine, hi), case))
     mesh = StructuredMesh("planar", edges)
-    far, (rho_a, e_a, p_a) = far_boundary(mats)
-    kind = mats.kinds[WATER]
-    params = mats.params[WATER]
+    far, _ = far_boundary(mats)
     bcs = {}
     for d, h in enumerate(halves):
         bcs[(d, 0)] = Boundary("symmetry") if h else far
         bcs[(d, 1)] = far
     if wall > 0.0:
         bcs[(2, 1)] = Boundary("wall")
-    n = mesh.n_cells
-    limiter, scheme = case["fv_scheme"].split("-")
-    solver = FVSolver(mesh, kind, params, np.full(n, rho_a), np.zeros((n, 3)),
-                      np.full(n, p_a), boundaries=bcs, cfl=case["fv_cfl"], limiter=limiter,
-                      time_scheme=scheme, material=WATER)
-    return solver, (rho_a, e_a)
+    return water_at_rest(case, mats, mesh, bcs)
 
 
 def couple(case, sph, mats, sites, halves):

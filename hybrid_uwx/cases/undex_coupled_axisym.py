@@ -120,6 +120,19 @@ def far_boundary(mats):
     return Boundary("nonreflecting", state=(rho_a, (0.0, 0.0, 0.0), p_a)), (rho_a, e_a, p_a)
 
 
+def water_at_rest(case, mats, mesh, boundaries):
+    """(FV solver of the case's water at rest on ``mesh``, (rho, e) of that water): the
+    scheme, Courant number and EOS the coupled cases share."""
+    _, (rho_a, e_a, p_a) = far_boundary(mats)
+    n = mesh.n_cells
+    limiter, scheme = case["fv_scheme"].split("-")
+    solver = FVSolver(mesh, mats.kinds[WATER], mats.params[WATER], np.full(n, rho_a),
+                      np.zeros((n, mesh.ndim)), np.full(n, p_a), boundaries=boundaries,
+                      cfl=case["fv_cfl"], limiter=limiter, time_scheme=scheme,
+                      material=WATER)
+    return solver, (rho_a, e_a)
+
+
 def build_fv(case, mats, half_space):
     """(FV solver, (rho, e) of the ambient water): the axisymmetric grid (module
     docstring), water at rest everywhere."""
@@ -133,19 +146,12 @@ def build_fv(case, mats, half_space):
         z_hi = wall if wall > 0.0 else extent
         edges_z = _edges(-extent, z_hi, -fine, min(fine, z_hi), case)
     mesh = StructuredMesh("axisymmetric", [edges_r, edges_z])
-    far, (rho_a, e_a, p_a) = far_boundary(mats)
-    kind = mats.kinds[WATER]
-    params = mats.params[WATER]
+    far, _ = far_boundary(mats)
     sym = Boundary("symmetry")
     bcs = {(0, 0): sym, (0, 1): far,
            (1, 0): sym if half_space else far,
            (1, 1): Boundary("wall") if wall > 0.0 else far}
-    n = mesh.n_cells
-    limiter, scheme = case["fv_scheme"].split("-")
-    solver = FVSolver(mesh, kind, params, np.full(n, rho_a), np.zeros((n, 2)),
-                      np.full(n, p_a), boundaries=bcs, cfl=case["fv_cfl"], limiter=limiter,
-                      time_scheme=scheme, material=WATER)
-    return solver, (rho_a, e_a)
+    return water_at_rest(case, mats, mesh, bcs)
 
 
 def build(case):
