@@ -47,8 +47,31 @@ The same loop also sums the delta+ shifting vector of Sun et al. 2017 (CMAME 315
 sum_j [1 + R (W_ij / W(dx_i))^4] grad_i W_ij V_j (n = 4), so shifting needs no extra
 pair pass; it is summed only when ``want_shift`` is set.
 
+Two-phase runs (``gradient_material``, the gas of the bubble cases): the particles of the
+light phase take the pressure force in gradient form over the pair density,
+      du_i/dt = -sum_j (p_j - p_i) L_i grad_i W_ij V_j / rho_ij,  rho_ij = (rho_i + rho_j)/2,
+with its work (p_i/rho_i) sum_j u_ij . L_i grad_i W_ij V_j and no hoop force in (r, z);
+the dense phase keeps the forms above.  Why: at a gas-water interface the pressure is
+continuous but its gradient jumps by the density ratio (grad p / rho is the one
+acceleration both sides share); the sum form over the water neighbours hands the gas the
+water's slope, and divided by the gas density that is an acceleration up to rho_w/rho_g
+too large (at t = 0 of the 3 MPa bubble the gas next to the wall got 13 times the wall's
+acceleration, and the gas broke up within ten milliseconds).  Over rho_ij the pair with a
+water particle gives the gas an acceleration of the water's order, and between gas
+particles the term is the corrected gradient, 0 for a uniform pressure on any
+arrangement.  Keeping the sum form for the gas-gas pairs does not work: near the
+interface their one-sided sums push the gas out as at a free surface.  The cost: the
+gas-water pair forces are no longer equal and opposite, so momentum is conserved up to
+the gas's share of the interface pairs.  In the same runs the continuity of a dense-phase
+particle leaves the light-phase neighbours out of its velocity divergence: with them, the
+water layer in contact with the gas lost density and went into tension while the gas
+behind it was at several times its pressure (2D bubble at 15 ms: 0.17 MPa against 1.54;
+without them 1.09 against 1.51, docs/bubble.md).  Leaving the water out of the gas's
+divergence as well breaks the bubble up within 20 ms.
+
 Every pair contribution is computed from (x_i - x_j), which is exactly antisymmetric, so
-the momentum sum over all particles cancels to round-off.
+the momentum sum over all particles cancels to round-off (but for the gradient form
+above).
 
 Each of these pair terms is one function of ``pair_terms``; this module holds the two
 traversals that sum them: ``fluid_rates`` (each target sums its own list) and
@@ -69,7 +92,7 @@ from .pair_terms import (MU, NO_RATES, FluidSources, RateParameters, add_rates,
 def fluid_rates(targets, offsets, neighbours, x, v, rho, inv_rho, mass, volume, p, c, h,
                 material, correction, source_correction, corrected_force, grad_rho,
                 grad_rho_self, dim, alpha, beta, delta, gravity, inv_w_dx, shift_r, want_shift,
-                axisym, axis_floor, drho, dv, de, shift_sum, max_mu):
+                axisym, axis_floor, gradient_material, drho, dv, de, shift_sum, max_mu):
     """Fill drho (nt,), dv (nt, 3), de (nt,), shift_sum (nt, 3), max_mu (nt,) for the
     targets, each target summing its own list.  Every array but ``correction`` (nt, 3, 3),
     the targets' L, and ``inv_w_dx`` (nt,), 1/W(dx_t, h_t), is indexed by source (images
@@ -83,7 +106,7 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, inv_rho, mass, volume, 
     src = FluidSources(x, v, rho, inv_rho, mass, volume, p, c, h, material, grad_rho,
                        grad_rho_self)
     par = RateParameters(dim, alpha, beta, delta, shift_r, want_shift, corrected_force,
-                         axisym, axis_floor)
+                         axisym, axis_floor, gradient_material)
     for t in prange(targets.shape[0]):
         _target_rates(t, targets, offsets, neighbours, src, par, correction, source_correction,
                       inv_w_dx, gravity, drho, dv, de, shift_sum, max_mu)
@@ -147,8 +170,8 @@ def inverse_kernel_values(r, h, dim):
 def fluid_rates_pairs(targets, target_of, starts, offsets, neighbours, x, v, rho, inv_rho,
                       mass, volume, p, c, h, material, correction, source_correction,
                       corrected_force, grad_rho, grad_rho_self, dim, alpha, beta, delta,
-                      gravity, inv_w_dx, shift_r, want_shift, axisym, axis_floor, drho, dv,
-                      de, shift_sum, max_mu):
+                      gravity, inv_w_dx, shift_r, want_shift, axisym, axis_floor,
+                      gradient_material, drho, dv, de, shift_sum, max_mu):
     """The rates of ``fluid_rates`` (same arguments and outputs, plus ``target_of``, which
     maps a source to its target index or -1, and the chunks ``starts`` of ``pair_chunks``),
     each pair of targets evaluated once and added to both (``pair_terms.own_rates`` and
@@ -159,7 +182,7 @@ def fluid_rates_pairs(targets, target_of, starts, offsets, neighbours, x, v, rho
     src = FluidSources(x, v, rho, inv_rho, mass, volume, p, c, h, material, grad_rho,
                        grad_rho_self)
     par = RateParameters(dim, alpha, beta, delta, shift_r, want_shift, corrected_force,
-                         axisym, axis_floor)
+                         axisym, axis_floor, gradient_material)
     # each target's sums in one row (``pair_terms.rate_columns``)
     acc = np.zeros((nt, rate_columns(axisym, want_shift)))
     inv_r = np.zeros(nt)

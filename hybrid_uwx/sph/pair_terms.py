@@ -136,7 +136,7 @@ FluidSources = namedtuple("FluidSources", "x v rho inv_rho mass volume p c h mat
                           "grad_rho has_grad")
 # the scheme's switches and coefficients
 RateParameters = namedtuple("RateParameters", "dim alpha beta delta shift_r want_shift "
-                            "corrected_force axisym axis_floor")
+                            "corrected_force axisym axis_floor gradient_material")
 # a target's data, held across its pair loop: x, v, grad_rho 3-tuples, correction its L
 # (9-tuple), inv_w_dx 1/W(dx, h), inv_r the floored 1/r of (r, z) runs (0 in Cartesian)
 FluidParticle = namedtuple("FluidParticle", "x v rho inv_rho p c h grad_rho material mass "
@@ -253,6 +253,18 @@ def corrected_pressure(p_own, p_other, weight, inv_rho_own, vol_other, l_own_g, 
 
 
 @njit(inline="always")
+def gradient_pressure(p_own, p_other, rho_own, rho_other, vol_other, l_own_g, du):
+    """The pressure force on a by the corrected gradient over the pair density,
+    -(p_b - p_a) L_a grad_a W_ab V_b / rho_ab with rho_ab = (rho_a + rho_b)/2 (0 for a
+    uniform pressure on any particle arrangement, exact for a linear one within a phase;
+    ``equations``: the light phase of a two-phase run), and its work
+    p_a / rho_a u_ab . L_a grad_a W_ab V_b (the p dV of the corrected divergence)."""
+    k = 2.0 * (p_other - p_own) * vol_other / (rho_own + rho_other)
+    force = (-k * l_own_g[0], -k * l_own_g[1], -k * l_own_g[2])
+    return force, p_own / rho_own * vol_other * dot(du, l_own_g)
+
+
+@njit(inline="always")
 def monaghan_viscosity(pi_ab, mass_other, geometric):
     """The Monaghan viscous force on a as -Q grad_a W_ab, with its heating
     (1/2) Q u_ab . grad_a W_ab: Q = m_b Pi_ab (Monaghan 1992), in (r, z) with m_b the areal
@@ -280,15 +292,16 @@ def ring_factors(r_own, r_other, inv_r_own, g, vol_other):
 
 
 @njit(inline="always")
-def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, p_own, p_other,
-               inv_rho_own, vol_other, mass_other, r_own, r_other, inv_r_own, inv_w_dx_own,
-               par):
+def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, rho_other, p_own,
+               p_other, inv_rho_own, vol_other, mass_other, r_own, r_other, inv_r_own,
+               inv_w_dx_own, material_own, material_other, par):
     """Particle a's ``Rates`` from the pair (a, b): g, du, L_a g, L_b g and the delta-SPH
     term seen from a, the other terms from ``pair`` (symmetric); r_a, |r_b| and the
     floored 1/r_a in (r, z).  Continuity: rho_a (u_ab . L_a g) V_b (-rho_a times the
     corrected divergence term) and the delta-SPH term times V_b; momentum and energy: the
-    pressure force (standard, ring or corrected) and the Monaghan viscosity with their
-    work; shifting: the delta+ sum."""
+    pressure force (standard, ring or corrected; the gradient form on particles of
+    ``par.gradient_material``) and the Monaghan viscosity with their work; shifting: the
+    delta+ sum."""
     weight = 1.0
     geometric = 1.0
     hoop = (0.0, 0.0)
@@ -297,7 +310,12 @@ def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, p_own, p_oth
     # the forces along grad W are summed before the product with it
     viscous = monaghan_viscosity(pair.pi_ab, mass_other, geometric)
     flow = 0.0
-    if par.corrected_force:
+    if material_own == par.gradient_material:
+        force, work = gradient_pressure(p_own, p_other, rho_own, rho_other, vol_other, l_own_g,
+                                        du)
+        force = plus_scaled(force, -viscous, g)
+        work += 0.5 * viscous * pair.du_g
+    elif par.corrected_force:
         force, work = corrected_pressure(p_own, p_other, weight, inv_rho_own, vol_other,
                                          l_own_g, l_other_g, du)
         force = plus_scaled(force, -viscous, g)
@@ -314,16 +332,20 @@ def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, p_own, p_oth
     shift = ZERO3
     if par.want_shift:
         shift = scaled(shifting_weight(pair.w, inv_w_dx_own, par.shift_r) * vol_other, g)
-    return Rates(force, (rho_own * dot(du, l_own_g) + diffusion) * vol_other, work, flow, hoop,
-                 shift)
+    divergence = rho_own * dot(du, l_own_g)
+    if material_other == par.gradient_material and material_own != material_other:
+        # a dense-phase particle's divergence leaves out the light phase (``equations``)
+        divergence = 0.0
+    return Rates(force, (divergence + diffusion) * vol_other, work, flow, hoop, shift)
 
 
 @njit(inline="always")
 def own_rates(pair, own, src, j, par):
     """The target's rates from its pair with source j."""
     return side_rates(pair, pair.g, pair.du, pair.l_own_g, pair.l_other_g, pair.diffusion,
-                      own.rho, own.p, src.p[j], own.inv_rho, src.volume[j], src.mass[j],
-                      own.x[0], abs(src.x[j, 0]), own.inv_r, own.inv_w_dx, par)
+                      own.rho, src.rho[j], own.p, src.p[j], own.inv_rho, src.volume[j],
+                      src.mass[j], own.x[0], abs(src.x[j, 0]), own.inv_r, own.inv_w_dx,
+                      own.material, src.material[j], par)
 
 
 @njit(inline="always")
@@ -331,9 +353,9 @@ def other_rates(pair, own, src, j, inv_w_dx_j, inv_r_j, par):
     """Target j's rates from its pair with the target ``own``, from the pair seen from
     ``own``: the vectors reversed, L_a g and L_b g traded, the delta-SPH term negated."""
     return side_rates(pair, negated(pair.g), negated(pair.du), negated(pair.l_other_g),
-                      negated(pair.l_own_g), -pair.diffusion, src.rho[j], src.p[j], own.p,
-                      src.inv_rho[j], own.volume, own.mass, src.x[j, 0], abs(own.x[0]),
-                      inv_r_j, inv_w_dx_j, par)
+                      negated(pair.l_own_g), -pair.diffusion, src.rho[j], own.rho, src.p[j],
+                      own.p, src.inv_rho[j], own.volume, own.mass, src.x[j, 0],
+                      abs(own.x[0]), inv_r_j, inv_w_dx_j, src.material[j], own.material, par)
 
 
 @njit(inline="always")
@@ -395,7 +417,12 @@ def store_rates(t, own, sums, mu_max, gravity, par, drho, dv, de, shift_sum, max
     if par.axisym:
         p_rho = own.p * own.inv_rho
         u_r = own.v[0]
-        if par.corrected_force:
+        if own.material == par.gradient_material:
+            # the gradient form has no hoop force; the work keeps the p u_r / r of the
+            # divergence
+            hoop = own.correction[0] * sums.hoop[0] + own.correction[1] * sums.hoop[1]
+            work -= p_rho * u_r * own.inv_r * hoop
+        elif par.corrected_force:
             hoop = own.correction[0] * sums.hoop[0] + own.correction[1] * sums.hoop[1]
             a0 += p_rho * own.inv_r * hoop
             work -= p_rho * u_r * own.inv_r * hoop

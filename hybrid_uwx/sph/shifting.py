@@ -8,7 +8,10 @@ particles move, and how, is one rule with three outcomes, decided per particle:
 * SHIFT_NONE: isolated or splashed particles (free-surface indicator lambda < 0.4);
 * SHIFT_TANGENTIAL: the component along a normal n_i is removed, dx <- (I - n n) dx:
   free-surface particles (0.4 <= lambda <= 0.75, n = <grad lambda>/|<grad lambda>|), and,
-  in multiphase runs, water particles at a gas interface (n from the colour gradient);
+  in multiphase runs, water particles at a gas interface: those of the solver's
+  ``interface_materials`` with a particle of another material in reach, n the direction of
+  the colour gradient grad C_i = sum_j (C_j - C_i) grad_i W_ij V_j, C = 1 on the interface
+  materials and 0 elsewhere (``interface_normals``; the paper's rule);
 * SHIFT_FULL: everything else (interior fluid; gas particles in multiphase runs).
 
 The displacement is capped at ``max_fraction`` of the local spacing (a Xu et al. 2009-style
@@ -18,6 +21,8 @@ import math
 
 import numpy as np
 from numba import njit, prange
+
+from .kernels import kernel_and_gradient_factor
 
 SHIFT_NONE = 0
 SHIFT_TANGENTIAL = 1
@@ -79,3 +84,40 @@ def displacement(shift_sum, h, coefficient, mode, normal, spacing, max_fraction,
         out[t, 0] = d0
         out[t, 1] = d1
         out[t, 2] = d2
+
+
+@njit(cache=True, parallel=True)
+def interface_normals(targets, offsets, neighbours, x, volume, h, colour, dim, flag, normal):
+    """For each target t (particle ``targets[t]``, list ``neighbours[offsets[t]:offsets[t +
+    1]]`` into the source arrays x (N, 3), volume, h, colour (N,) bool): ``flag[t]`` where
+    the target has C = 1 and a source with C = 0 in reach, and ``normal[t]`` the unit
+    colour gradient -sum_{C_j = 0} grad_i W_ij V_j / |...| there (module docstring)."""
+    for t in prange(targets.shape[0]):
+        i = targets[t]
+        flag[t] = False
+        if not colour[i]:
+            continue
+        g0 = g1 = g2 = 0.0
+        for s in range(offsets[t], offsets[t + 1]):
+            j = neighbours[s]
+            if colour[j]:
+                continue
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            if r == 0.0:
+                continue
+            w, f = kernel_and_gradient_factor(r, 2.0 / (h[i] + h[j]), dim)
+            if f == 0.0:
+                continue
+            k = -f * volume[j]
+            g0 += k * d0
+            g1 += k * d1
+            g2 += k * d2
+        size = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
+        if size > 0.0:
+            flag[t] = True
+            normal[t, 0] = g0 / size
+            normal[t, 1] = g1 / size
+            normal[t, 2] = g2 / size

@@ -154,6 +154,9 @@ class SPHConfig:
     corrected_force: bool = False
     viscosity_form: str = "monaghan"
     time_scheme: str = "verlet"
+    background_pressure: float = 0.0
+    interface_materials: tuple = ()
+    gradient_material: int = -1
 
     @property
     def axisymmetric(self):
@@ -445,7 +448,9 @@ class SPHSolver:
             v3[gh] = _pad3(v[gh])
         RHO = extend(rho)
         V3 = extend(v3, sign3)
-        P = extend(p)
+        # the pair sums take the pressure above the background: a free surface then holds
+        # the background pressure, and a uniform state at it stays at rest
+        P = extend(p - cfg.background_pressure if cfg.background_pressure else p)
         C = extend(c)
         volume = extend(self._weights(s.mass, rho, x))
         # mass in the artificial viscosity: planar (areal) mass in (r, z)
@@ -501,8 +506,8 @@ class SPHSolver:
                           visc_mass, volume, P, C, H, material, correction, source_correction,
                           cfg.corrected_force, GRAD, own_gradient, dim, alpha_pairs, beta_pairs,
                           cfg.delta, self._gravity, inverse_kernel_values(spacing, h[sel], dim),
-                          cfg.shift_r, want_shift, cfg.axisymmetric, cfg.axis_floor, drho, dv,
-                          de, shift_sum, max_mu)
+                          cfg.shift_r, want_shift, cfg.axisymmetric, cfg.axis_floor,
+                          cfg.gradient_material, drho, dv, de, shift_sum, max_mu)
         if cfg.sponge_width > 0.0:
             self._sponge(x3, v3, rho, e, drho, dv, de)
         walls = None
@@ -523,6 +528,8 @@ class SPHSolver:
         self.particles.indicator[sel] = indicator
         if want_shift:
             rates.update(indicator=indicator, grad_indicator=grad_lam, shift_sum=shift_sum)
+            if cfg.interface_materials:
+                rates["interface"] = (fo, neighbours, X, volume, H, material)
         return rates
 
     def _bulk_viscous_pressure(self, div, x3, v3, rho, c, h):
@@ -778,8 +785,15 @@ class SPHSolver:
         coefficient = cfg.cfl * speed / c0
         mode = np.empty(nf, dtype=np.int64)
         normal = np.zeros((nf, 3))
-        shifting.classify(r["indicator"], r["grad_indicator"], np.zeros(nf, dtype=np.bool_),
-                          np.zeros((nf, 3)), mode, normal)
+        interface = np.zeros(nf, dtype=np.bool_)
+        interface_normal = np.zeros((nf, 3))
+        if cfg.interface_materials:
+            offsets, neighbours, X, volume, H, material = r["interface"]
+            shifting.interface_normals(self.fluid, offsets, neighbours, X, volume, H,
+                                       np.isin(material, cfg.interface_materials), self.dim,
+                                       interface, interface_normal)
+        shifting.classify(r["indicator"], r["grad_indicator"], interface, interface_normal,
+                          mode, normal)
         out = np.empty((nf, 3))
         h = self.particles.smoothing_length[fl]
         shifting.displacement(r["shift_sum"], h, coefficient, mode, normal,
