@@ -16,7 +16,8 @@ At the end it writes ``summary.json``.  ``run(..., resume=True)`` continues from
 valid checkpoint of ``out``: gauge rows and field frames written after that checkpoint are
 discarded and made again, so the same inputs and thread count give the same arrays and
 files as an uninterrupted run.  A case's setup module may give callbacks of its own
-(``callbacks(case, solver)``: open boundaries, a particle manager), and
+(``callbacks(case, solver, out)``: open boundaries, a particle manager, a record written
+into the run folder ``out``), and
 ``run(..., extra_callbacks=[...])`` adds more (a coupler's exchange); they run after
 ``Health`` and before the output callbacks.
 """
@@ -134,7 +135,7 @@ def run(case, out="runs/out", resume=False, quiet=False, extra_callbacks=()):
         solver, gauges = case.build()
         module = importlib.import_module(f"hybrid_uwx.cases.{case.setup}")
         if hasattr(module, "callbacks"):
-            extra_callbacks = list(module.callbacks(case, solver)) + list(extra_callbacks)
+            extra_callbacks = list(module.callbacks(case, solver, out)) + list(extra_callbacks)
         settings = {key: case[key] for key in SETTINGS}
         loop, info, record = _run_folder(solver, out, case.name, settings, gauges,
                                          extra_callbacks, found, quiet, stop)
@@ -291,4 +292,8 @@ def _summary(solver, loop, info, record, out, gauges, head):
         gauge_summary[name] = {"position_m": list(map(float, gauges[name])),
                                "peak_pa": float(p.max()) if p.size else None}
     summary["gauges"] = gauge_summary
+    # callbacks with figures of their own (a bubble record) add them under their name
+    for cb in loop.callbacks:
+        if hasattr(cb, "summary"):
+            summary[cb.name] = cb.summary()
     return summary

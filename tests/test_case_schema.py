@@ -86,8 +86,8 @@ def test_describe_prints_one_row_per_parameter(name):
         assert rows[key][1] == p.type and rows[key][2] == p.unit
         if p.scaled is None:
             assert rows[key][3] == repr(p.default)
-        else:  # "27.74 r0 (= 0.5001)": the multiple, then its value at the defaults
-            assert float(rows[key][3]) == p.scaled and rows[key][4] in ("r0", "r0/c")
+        else:  # "27.74 r0 (= 0.5001)": the multiple, its unit, then its value at the defaults
+            assert float(rows[key][3]) == p.scaled and rows[key][4] in ("r0", "r0/c", "R0")
     scaled = [key for key, p in schema.items() if p.scaled is not None]
     if scaled:
         assert ("Scales with the case: " + ", ".join(scaled)) in proc.stdout

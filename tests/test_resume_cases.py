@@ -1,9 +1,10 @@
 """Bit-identical resume after SIGKILL at a random step, beyond the hydrostatic tank of
 ``test_resume.py``: the axisymmetric UNDEX case (two materials, variable h, sponge), the
 3D octant (RK4, two materials, variable h, sponge), the coupled SPH-FV axisymmetric run
-(two solvers in one state, SPH sub-steps inside the FV step), the FV shock tube, and the open
+(two solvers in one state, SPH sub-steps inside the FV step), the FV shock tube, the open
 channel whose particles are added and removed during the run (the particle count changes
-between steps, ids keep growing).  Each killed run, resumed, must end with every array of
+between steps, ids keep growing), and a two-phase bubble whose gas particles split (its
+bubble.csv byte for byte too).  Each killed run, resumed, must end with every array of
 its final checkpoint, every field frame and gauges.csv byte for byte equal to an
 uninterrupted run of the same case in another process (one thread both)."""
 import os
@@ -35,6 +36,10 @@ CASES = {
                              "output_dt=8e-6"],
     "shocktube-fv": ["shocktube-fv", "--set", "n_cells=200", "--set", "output_dt=0.05"],
     "channel-2d": ["channel-2d", "--set", "t_end=0.08", "--set", "output_dt=0.02"],
+    # two phases; the gas splits from about 18 ms (its area has doubled)
+    "bubble-free-2d": ["bubble-free-2d", "--set", "dx=0.0695", "--set", "domain_radius=5.3",
+                       "--set", "level_radii=5,", "--set", "t_end=0.025", "--set",
+                       "output_dt=0.01", "--set", "bubble_dt=0.002"],
 }
 
 
@@ -65,6 +70,10 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(name, tmp_path):
     proc = _run(["run", "--resume", str(out), "--threads", "1", "--quiet"])
     assert proc.returncode == 0, proc.stderr
     _assert_same_run(out, ref)
+    if name == "bubble-free-2d":
+        assert (out / "bubble.csv").read_bytes() == (ref / "bubble.csv").read_bytes()
+        gas = np.loadtxt(ref / "bubble.csv", delimiter=",", skiprows=1)[:, -1]
+        assert gas[-1] > gas[0], "no gas particle split during the run"
     if name == "channel-2d":
         # particles did come and go: the ids run past the initial count and the count of
         # rows differs between frames or from the ids handed out

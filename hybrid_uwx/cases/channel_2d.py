@@ -37,7 +37,7 @@ def build(case):
         "centre": [0.5 * length, 0.5 * height, 0.0]}
 
 
-def callbacks(case, solver):
+def callbacks(case, solver, out=None):
     """The open boundaries: inflow at x = 0, outflow at x = length."""
     dx = case["dx"]
     column = lattice([0.0, 0.0], [dx, case["height"]], dx)

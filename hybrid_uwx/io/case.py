@@ -24,8 +24,9 @@ scales with the case, under [scaled_defaults] (in the case file or an include)::
     t_end = 10.0
 
 The case module's ``scales(values)`` gives the length and time units ({"m": r0,
-"s": r0 / c}) from the other parameters (the charge mass); a value the user sets stays
-absolute.  ``describe`` shows both the multiple and its value at the default charge.
+"s": r0 / c}) from the other parameters (the charge mass), and its ``SCALE_LABELS`` their
+names where they are not r0 and r0/c (the bubble cases: R0 and R0 (rho/p_inf)^(1/2)); a
+value the user sets stays absolute.  ``describe`` shows both the multiple and its value at the default charge.
 
 Parameters every case has (dx, t_end, output and checkpoint cadence, ...) are declared in
 ``hybrid_uwx/cases/_common.toml``; a case may also ``include = ["sph"]`` to take the
@@ -229,7 +230,11 @@ def case_schema(name):
         entry = folder.joinpath(f"_{include}.toml")
         if not entry.is_file():
             raise SchemaError(f"{name}.toml includes '{include}' but _{include}.toml does not exist")
-        sources.append((tomllib.loads(entry.read_text()), f"_{include}.toml"))
+        source = tomllib.loads(entry.read_text())
+        if "defaults" in source:
+            raise SchemaError(f"_{include}.toml has a [defaults] table, which only a case file "
+                              "may have (an include declares parameters and their defaults)")
+        sources.append((source, f"_{include}.toml"))
     sources.append((table, f"{name}.toml"))
     for source, where in sources:
         for key, p in _parse_schema(source, where).items():
@@ -386,7 +391,8 @@ def describe(name):
     for p in schema.values():
         default = repr(p.default)
         if p.scaled is not None:
-            default = f"{p.scaled:g} {SCALED_UNITS[p.unit]} (= {p.scaled * units[p.unit]:.4g})"
+            label = getattr(module, "SCALE_LABELS", SCALED_UNITS)[p.unit]
+            default = f"{p.scaled:g} {label} (= {p.scaled * units[p.unit]:.4g})"
         rows.append((p.name, p.type, p.unit, default, p.allowed(),
                      " ".join(p.description.split())))
     widths = [max(len(str(r[k])) for r in rows) for k in range(5)]
