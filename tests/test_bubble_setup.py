@@ -114,15 +114,17 @@ def test_first_extrema_of_a_damped_oscillation():
     assert abs(t_min - 1.0) < 2e-3 and abs(r_min - 1.0) < 1e-9
 
 
-@pytest.mark.parametrize("override, word", [
-    ({"dx": 0.2}, "too coarse"),
-    ({"level_radii": "2,"}, "first radius"),
-    ({"level_radii": "6,5"}, "must increase"),
-    ({"domain_radius": 2.0}, "too small"),
+@pytest.mark.parametrize("case, override, word", [
+    ("bubble-free-axisym", {"dx": 0.2}, "too coarse"),
+    ("bubble-free-axisym", {"level_radii": "2,"}, "first radius"),
+    ("bubble-free-axisym", {"level_radii": "6,5"}, "must increase"),
+    ("bubble-free-axisym", {"domain_radius": 2.0}, "too small"),
+    ("bubble-wall-2d", {"wall_distance": 0.3}, "inside the bubble"),
+    ("bubble-wall-axisym", {"wall_distance": 0.5}, "inside the bubble"),
 ])
-def test_bad_bubble_parameters_exit_2_with_one_line(tmp_path, override, word):
+def test_bad_bubble_parameters_exit_2_with_one_line(tmp_path, case, override, word):
     sets = [a for k, v in override.items() for a in ("--set", f"{k}={v}")]
-    res = subprocess.run([sys.executable, "-m", "hybrid_uwx.cli", "run", "bubble-free-axisym",
+    res = subprocess.run([sys.executable, "-m", "hybrid_uwx.cli", "run", case,
                           *sets, "--out", str(tmp_path / "o"), "--quiet"],
                          capture_output=True, text=True)
     assert res.returncode == 2

@@ -3,8 +3,8 @@
 3D octant (RK4, two materials, variable h, sponge), the coupled SPH-FV axisymmetric run
 (two solvers in one state, SPH sub-steps inside the FV step), the FV shock tube, the open
 channel whose particles are added and removed during the run (the particle count changes
-between steps, ids keep growing), and a two-phase bubble whose gas particles split (its
-bubble.csv byte for byte too).  Each killed run, resumed, must end with every array of
+between steps, ids keep growing), and a two-phase bubble next to a wall whose gas
+particles split (its bubble.csv, with the jet tip and the wall gauges, byte for byte too).  Each killed run, resumed, must end with every array of
 its final checkpoint, every field frame and gauges.csv byte for byte equal to an
 uninterrupted run of the same case in another process (one thread both)."""
 import os
@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 from hybrid_uwx.io.fields import read_fields
+from hybrid_uwx.sph.bubble_record import read_bubble
 from test_resume import EXE, _assert_same_run, _final_checkpoint, _gauge_rows
 
 RNG = random.Random(int.from_bytes(os.urandom(4), "little"))
@@ -36,9 +37,10 @@ CASES = {
                              "output_dt=8e-6"],
     "shocktube-fv": ["shocktube-fv", "--set", "n_cells=200", "--set", "output_dt=0.05"],
     "channel-2d": ["channel-2d", "--set", "t_end=0.08", "--set", "output_dt=0.02"],
-    # two phases; the gas splits from about 18 ms (its area has doubled)
-    "bubble-free-2d": ["bubble-free-2d", "--set", "dx=0.0695", "--set", "domain_radius=5.3",
-                       "--set", "level_radii=5,", "--set", "t_end=0.025", "--set",
+    # two phases next to a wall (a symmetry plane); the gas splits from about 26 ms (its
+    # area has doubled)
+    "bubble-wall-2d": ["bubble-wall-2d", "--set", "dx=0.0695", "--set", "domain_radius=5.3",
+                       "--set", "level_radii=5,", "--set", "t_end=0.032", "--set",
                        "output_dt=0.01", "--set", "bubble_dt=0.002"],
 }
 
@@ -70,9 +72,10 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(name, tmp_path):
     proc = _run(["run", "--resume", str(out), "--threads", "1", "--quiet"])
     assert proc.returncode == 0, proc.stderr
     _assert_same_run(out, ref)
-    if name == "bubble-free-2d":
+    if name == "bubble-wall-2d":
         assert (out / "bubble.csv").read_bytes() == (ref / "bubble.csv").read_bytes()
-        gas = np.loadtxt(ref / "bubble.csv", delimiter=",", skiprows=1)[:, -1]
+        columns, table = read_bubble(ref / "bubble.csv")
+        gas = table[:, columns.index("gas_particles")]
         assert gas[-1] > gas[0], "no gas particle split during the run"
     if name == "channel-2d":
         # particles did come and go: the ids run past the initial count and the count of

@@ -19,6 +19,22 @@ Rayleigh-Plesset references (``reference.bubble``: p_inf imposed at the outer ra
 The free-field cases simulate one quarter of the plane (2D) or the half space z >= 0
 ((r, z)), with symmetry planes.
 
+**Wall cases** (``bubble-wall-2d``, ``bubble-wall-axisym``: the seed paper's Fig. 4).  The
+bubble's centre lies ``wall_distance`` (d0, R0 by default) above a rigid plane wall, y = 0
+in 2D and z = 0 in (r, z) (the wall perpendicular to the axis), and the water is the part
+of the disc or ball of radius ``domain_radius`` about the centre above the wall.  The wall
+is a symmetry plane (the solver's mirror images): for the inviscid model a free-slip rigid
+wall and a mirror plane are the same boundary (the method of images: the flow of a bubble
+and its image has no normal velocity on the plane), and no particle can cross it (a
+particle's image repels it; a run stops if one does).  The line x = 0 (2D) or the axis
+((r, z)) is the other symmetry plane.  The initial water pressure is p_inf + (p_g0 -
+p_inf) (f(d) + f(d')) / (1 + f(2 d0)), at most p_g0, with f the free-field shape below at
+the distances d from the bubble's centre and d' from its image: harmonic where it is below
+p_g0, with no normal gradient at the wall, about p_inf at the outer surface and within
+about 10 % of p_g0 on the bubble at d0 = R0 (p_g0 at the wall, 0.89 p_g0 at the far pole
+in 2D), so that the water starts without a strong acoustic transient.  Wall gauges read the pressure on the
+wall at 0, 1 and 2 R0 from the axis; ``bubble.csv`` also has the jet tip on the axis.
+
 **Initial state.**  The gas at rest at rho_g0; the water at rest with the pressure field
 of the incompressible shell at that instant,
     3D:  p(r) = p_inf + (p_g0 - p_inf) (1/r - 1/R_out) / (1/R0 - 1/R_out),
@@ -40,7 +56,7 @@ the innermost radius of ``level_radii`` is checked (``check``) to keep at least 
 fine water beyond the bubble wall at the Rayleigh-Plesset R_max.
 
 **Gas particles** split 1 -> 4 when their volume (in (r, z) their meridian area) exceeds
-2 dx^2 and merge 2 -> 1 below 0.57 dx^2 (``sph.split_merge``), so that the gas spacing
+2 dx^2 and merge 2 -> 1 below 0.4 dx^2 (``sph.split_merge``), so that the gas spacing
 stays near the water's through the expansion and the collapse.  Water particles next to
 the gas are shifted only tangentially (``SPHConfig.interface_materials``).
 
@@ -65,6 +81,8 @@ SCALES_NOTE = "the bubble radius R0 (lengths) and R0 (rho0/p_inf)^(1/2) (times)"
 SCALE_LABELS = {"m": "R0", "s": "R0 (rho0/p_inf)^(1/2)"}
 # fine water the innermost level must keep beyond the bubble wall at R_max, in R0
 MIN_FINE_LAYER = 1.0
+# wall gauges of the wall cases, at these distances from the axis in R0
+WALL_GAUGES = (0, 1, 2)
 
 
 def scales(values):
@@ -99,7 +117,7 @@ def reference(case, dim):
     return rayleigh_plesset_2d(*args, **kw)
 
 
-def check(case, dim):
+def check_bubble(case, dim):
     r0 = case["bubble_radius"]
     dx = case["dx"]
     if r0 < 8 * dx:
@@ -173,24 +191,40 @@ def materials(case):
                      names=["water", "gas"])
 
 
-def initial_pressure(case, distance, dim):
-    """The incompressible shell's pressure at rest (module docstring) at ``distance``."""
+def pressure_shape(case, distance, dim):
+    """The incompressible shell's pressure at rest, (p - p_inf)/(p_g0 - p_inf), at
+    ``distance`` from the bubble's centre: 1 on the bubble, 0 at the outer radius (module
+    docstring)."""
     r0, r_out = case["bubble_radius"], case["domain_radius"]
-    p_inf, p_g = case["ambient_pressure"], case["gas_pressure"]
     d = np.maximum(distance, r0)
     if dim == 3:
-        shape = (1.0 / d - 1.0 / r_out) / (1.0 / r0 - 1.0 / r_out)
-    else:
-        shape = np.log(r_out / d) / np.log(r_out / r0)
-    return p_inf + (p_g - p_inf) * np.clip(shape, 0.0, None)
+        return (1.0 / d - 1.0 / r_out) / (1.0 / r0 - 1.0 / r_out)
+    return np.log(r_out / d) / np.log(r_out / r0)
 
 
-def bubble_particles(case, mats, positions, spacing, axisymmetric, centre):
-    """Gas inside R0 of ``centre``, water outside, at the initial state."""
+def initial_pressure(case, distance, dim, image_distance=None):
+    """The water's initial pressure at ``distance`` from the bubble's centre (and
+    ``image_distance`` from its image in a wall, at 2 d0 from the centre): the shell's
+    field f(d), or (f(d) + f(d')) / (1 + f(2 d0)), at most p_g0 (module docstring)."""
+    shape = pressure_shape(case, distance, dim)
+    if image_distance is not None:
+        d0 = case["wall_distance"]
+        shape = ((shape + pressure_shape(case, image_distance, dim))
+                 / (1.0 + pressure_shape(case, 2.0 * d0, dim)))
+    shape = np.clip(shape, 0.0, 1.0)
+    p_inf, p_g = case["ambient_pressure"], case["gas_pressure"]
+    return p_inf + (p_g - p_inf) * shape
+
+
+def bubble_particles(case, mats, positions, spacing, axisymmetric, centre, image=None):
+    """Gas inside R0 of ``centre``, water outside, at the initial state (``image``: the
+    centre of the bubble's image in a wall)."""
     dim = 3 if axisymmetric else 2
     distance = np.linalg.norm(positions - centre, axis=1)
+    image_distance = None if image is None else np.linalg.norm(positions - image, axis=1)
     gas = distance < case["bubble_radius"]
-    p = np.where(gas, case["gas_pressure"], initial_pressure(case, distance, dim))
+    p = np.where(gas, case["gas_pressure"],
+                 initial_pressure(case, distance, dim, image_distance))
     rho = np.empty(positions.shape[0])
     for m, rows in ((WATER, ~gas), (GAS, gas)):
         rho[rows] = [density_from_pressure(TAIT, mats.params[m], q, 0.0) for q in p[rows]]
@@ -209,39 +243,103 @@ def sph_config(case, lo, hi, axisymmetric, mirror_lo):
                      seed=case["seed"], variable_h=True, mirror_lo=mirror_lo,
                      coordinates="axisymmetric" if axisymmetric else "cartesian",
                      background_pressure=case["ambient_pressure"],
-                     interface_materials=(WATER,), gradient_material=GAS)
+                     interface_materials=(WATER,), gradient_material=GAS,
+                     reflect_at_mirrors=True)
 
 
-def build_free(case, axisymmetric):
-    """Solver and gauges of a free-field bubble: the quarter plane (2D) or the half space
-    z >= 0 of the meridian plane ((r, z)), symmetry planes on both axes."""
+def centre_height(case):
+    """The bubble centre's distance from the plane y = 0 (z = 0): 0 in the free field (a
+    symmetry plane through the centre), d0 from the wall."""
+    return case["wall_distance"] if is_wall(case) else 0.0
+
+
+def build_bubble(case):
+    """Solver and gauges of a bubble case: the quarter plane (2D) or the half space z >= 0
+    of the meridian plane ((r, z)) about a free bubble, or the water above the wall
+    (module docstring); symmetry planes on both axes."""
+    axisymmetric = is_axisymmetric(case)
     r_out = case["domain_radius"]
-    centre = np.zeros(2)
-    box = 1.0 * r_out
-    x, spacing = graded_lattice([0.0, 0.0], [box, box], case["dx"], level_radii(case), centre)
+    d0 = centre_height(case)
+    centre = np.array([0.0, d0])
+    x, spacing = graded_lattice([0.0, 0.0], [r_out, d0 + r_out], case["dx"], level_radii(case),
+                                centre)
     inside = np.linalg.norm(x - centre, axis=1) < r_out
     x, spacing = x[inside], spacing[inside]
     mats = materials(case)
-    state = bubble_particles(case, mats, x, spacing, axisymmetric, centre)
-    hi = [1.5 * r_out, 1.5 * r_out]
+    image = np.array([0.0, -d0]) if is_wall(case) else None
+    state = bubble_particles(case, mats, x, spacing, axisymmetric, centre, image)
+    hi = [1.5 * r_out, d0 + 1.5 * r_out]
     cfg = sph_config(case, [0.0, 0.0], hi, axisymmetric, (True, True, False))
     solver = SPHSolver(state, mats, cfg)
-    r0 = case["bubble_radius"]
-    gauges = {f"water_{k:g}R0": (0.0, k * r0, 0.0) for k in gauge_radii(case)}
-    return solver, gauges
+    return solver, gauges(case)
 
 
 def gauge_radii(case):
     """Pressure gauges on the y (z) axis: midway between R_max and the outer radius, and
-    at 1.5 R0 (inside the bubble's reach: it reads the gas once the bubble passes)."""
+    at 1.5 R0 (inside the bubble's reach: it reads the gas once the bubble passes); both
+    on the bubble's far side from a wall."""
     r0 = case["bubble_radius"]
     return (1.5, round(0.5 * (1.0 + case["domain_radius"] / r0) * 2.0) / 2.0)
 
 
-def free_callbacks(case, solver, axisymmetric, run_dir=None):
-    """Gas splitting and merging, then the bubble record."""
-    copies = 2 if axisymmetric else 4
+def wall_gauges(case):
+    """{name: point} on the wall at 0, 1 and 2 R0 from the axis (wall cases)."""
+    if not is_wall(case):
+        return {}
+    r0 = case["bubble_radius"]
+    return {f"wall_{k}R0": (k * r0, 0.0, 0.0) for k in WALL_GAUGES}
+
+
+def gauges(case):
+    r0, d0 = case["bubble_radius"], centre_height(case)
+    out = {f"water_{k:g}R0": (0.0, d0 + k * r0, 0.0) for k in gauge_radii(case)}
+    out.update(wall_gauges(case))
+    return out
+
+
+def bubble_callbacks(case, solver, run_dir=None):
+    """Gas splitting and merging, then the bubble record (with the jet tip on the axis and
+    the wall gauges in the wall cases)."""
+    axisymmetric = is_axisymmetric(case)
+    wall = is_wall(case)
+    # the simulated part is a quarter plane, a half plane above the wall, the half meridian
+    # plane z >= 0 (the whole ball: 2 halves) or the meridian plane above the wall (1)
+    copies = {(False, False): 4, (True, False): 2, (False, True): 2, (True, True): 1}[
+        (axisymmetric, wall)]
     return [GasSplitMerge(solver, [GAS], case["dx"]),
-            BubbleRecord(solver, [GAS], copies, mirror_axes=(0, 1), radius_dim=3 if
-                         axisymmetric else 2, run_dir=run_dir,
+            BubbleRecord(solver, [GAS], copies, mirror_axes=(0,) if wall else (0, 1),
+                         radius_dim=3 if axisymmetric else 2,
+                         jet_axis=(1, -1, case["dx"]) if wall else None,
+                         gauges=wall_gauges(case), run_dir=run_dir,
                          record_dt=case["bubble_dt"])]
+
+
+# ------------------------------------------------------------------ the case hooks
+# every bubble case names this module as its setup; its geometry follows from its name
+GEOMETRY = {"bubble-free-2d": (False, False), "bubble-free-axisym": (True, False),
+            "bubble-wall-2d": (False, True), "bubble-wall-axisym": (True, True)}
+
+
+def is_axisymmetric(case):
+    return GEOMETRY[case.name][0]
+
+
+def is_wall(case):
+    return GEOMETRY[case.name][1]
+
+
+def check(case):
+    dim = 3 if is_axisymmetric(case) else 2
+    check_bubble(case, dim)
+    if is_wall(case) and case["wall_distance"] < case["bubble_radius"]:
+        raise UserError(f"parameter 'wall_distance' = {case['wall_distance']:g} m puts the wall "
+                        f"inside the bubble: it must be at least bubble_radius "
+                        f"({case['bubble_radius']:g} m)")
+
+
+def build(case):
+    return build_bubble(case)
+
+
+def callbacks(case, solver, out=None):
+    return bubble_callbacks(case, solver, run_dir=out)

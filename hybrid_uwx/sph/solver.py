@@ -63,7 +63,8 @@ Coordinates: Cartesian (1D/2D/3D) or axisymmetric (``coordinates = "axisymmetric
 ``sph.axisymmetric``): the same evaluation with the meridian areas A_j as the weights, the
 hoop terms in the pair loop, mirror images across the axis r = 0 and reflection there.
 
-Far field: symmetry planes (``mirror_lo``/``mirror_hi``) by mirror images; optionally an
+Far field: symmetry planes (``mirror_lo``/``mirror_hi``) by mirror images, with particles
+that cross one reflected back where ``reflect_at_mirrors`` is set; optionally an
 absorbing sponge layer (``sponge_width`` > 0, ``far_field``) on the remaining faces, or on a
 sphere of radius ``sponge_radius`` about ``sponge_centre``.
 """
@@ -142,6 +143,8 @@ class SPHConfig:
     periodic: tuple = (False, False, False)
     mirror_lo: tuple = (False, False, False)
     mirror_hi: tuple = (False, False, False)
+    # reflect fluid particles that cross a mirror plane back (``_reflect_at_mirror_planes``)
+    reflect_at_mirrors: bool = False
     variable_h: bool = False
     max_h_change: float = 0.1
     sponge_width: float = 0.0
@@ -258,6 +261,7 @@ class SPHSolver:
         self.particles = particles
         self.time = 0.0
         self.step = 0
+        self.mirror_reflections = 0
         self._stage1 = None
         self._pairs = None
         self._fields = None
@@ -309,13 +313,15 @@ class SPHSolver:
 
     def get_state(self):
         out = self.particles.get_state("particles/")
-        out.update({"time": self.time, "step": self.step})
+        out.update({"time": self.time, "step": self.step,
+                    "mirror_reflections": self.mirror_reflections})
         return out
 
     def set_state(self, data):
         self.particles = ParticleSet.from_state(data, "particles/")
         self.time = float(data["time"])
         self.step = int(data["step"])
+        self.mirror_reflections = int(data.get("mirror_reflections", 0))
         self.particles_changed()
 
     # ------------------------------------------------------------------ evaluation
@@ -700,6 +706,8 @@ class SPHSolver:
                            + np.maximum(s.smoothing_length - h_start, 0.0))
         if self.config.axisymmetric:
             axisymmetric.reflect_at_axis(self.particles.position, self.particles.velocity)
+        if self.config.reflect_at_mirrors:
+            self.mirror_reflections += self._reflect_at_mirror_planes()
         self._wrap_periodic()
         self.time += dt
         self.step += 1
@@ -979,6 +987,29 @@ class SPHSolver:
             return f"particle {i} left the domain: position {np.round(s.position[i], 6).tolist()}"
         return None
 
+    def _reflect_at_mirror_planes(self):
+        """Reflect, in place, fluid particles that crossed a symmetry plane (``mirror_lo``
+        / ``mirror_hi``): x -> 2 x_plane - x and the normal velocity reversed, that is the
+        particle and its image trade places, which the symmetric flow cannot tell apart
+        (the axis of (r, z) runs, r = 0, the same way).  Returns how many were reflected
+        (``mirror_reflections`` counts them over the run: a crossing is a defect of the
+        flow next to the plane, which this keeps from growing)."""
+        cfg = self.config
+        s = self.particles
+        count = 0
+        for a in range(self.dim):
+            for mirrored, plane, side in ((cfg.mirror_lo[a], cfg.domain_lo[a], 1.0),
+                                          (cfg.mirror_hi[a], cfg.domain_hi[a], -1.0)):
+                if not mirrored:
+                    continue
+                crossed = side * (s.position[:, a] - plane) < 0.0
+                crossed &= s.kind == FLUID
+                if crossed.any():
+                    s.position[crossed, a] = 2.0 * plane - s.position[crossed, a]
+                    s.velocity[crossed, a] *= -1.0
+                    count += int(crossed.sum())
+        return count
+
     def diagnostics(self):
         s = self.particles
         fl = self.fluid
@@ -990,6 +1021,8 @@ class SPHSolver:
         out = {"mass": float(m.sum()), "momentum": (m[:, None] * v).sum(axis=0).tolist(),
                "energy": float(kinetic + internal + potential),
                "kinetic_energy": float(kinetic), "internal_energy": float(internal)}
+        if self.config.reflect_at_mirrors:
+            out["mirror_reflections"] = self.mirror_reflections
         material = s.material[fl]
         for k, name in enumerate(self.materials.names):
             sel = material == k

@@ -57,7 +57,7 @@ Runs whose h does not carry h/Delta (a fixed h) can pass their own ``smoothing_r
 
 **Thresholds.**  SPLIT_VOLUME = 2^(d/2) dx^d, so that daughters start at 2^(-d/2) dx^d:
 the gas volumes span a band symmetric (in log) about the reference volume, in 2D and (r, z)
-[0.5, 2] dx^2, the band of gas to water particle volume that issue 23 asks at the
+[0.5, 2] dx^2, the band of gas to water particle volume a bubble run should keep at the
 interface.  MERGE_VOLUME = 0.8 x 2^(-d/2) dx^d: 20 % below the daughters' volume, so that a
 split is not undone by the first few-percent compression of the gas, and a merged pair
 (below 1.6 x 2^(-d/2), i.e. 0.8 dx^2 in 2D, 0.57 dx^3 in 3D) is well below the split

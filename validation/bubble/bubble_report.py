@@ -90,11 +90,15 @@ def figures_table(runs):
                    else math.nan)
             e_t = (got["first_min_time_s"] / ref.time_of_min - 1.0
                    if got["first_min_time_s"] else math.nan)
-            lines.append(f"| | {label} | {ref.max_radius:.4f} | {100 * e_r:+.2f} % | "
-                         f"{ref.time_of_max:.4f} | {ref.time_of_min:.4f} | {100 * e_t:+.2f} % |")
+            lines.append(f"| | {label} | {ref.max_radius:.4f} | {_pct(e_r)} | "
+                         f"{ref.time_of_max:.4f} | {ref.time_of_min:.4f} | {_pct(e_t)} |")
             if k == 0:
                 verdicts.append((case["name"], e_r, e_t))
     return lines, verdicts
+
+
+def _pct(e):
+    return "-" if not math.isfinite(e) else f"{100 * e:+.2f} %"
 
 
 def _fmt(v):
@@ -102,16 +106,19 @@ def _fmt(v):
 
 
 def run_table(runs):
-    lines = ["| run | dx [m] | c0 [m/s] | gas density [kg/m^3] | particles (start / end) | "
-             "gas particles (start / max) | steps | wall [s] | threads | interface V_gas/V_water |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    # the lattice's gas volume sets the initial equivalent radius (not exactly R0)
+    lines = ["| run | dx [m] | c0 [m/s] | gas density [kg/m^3] | initial R / R0 | "
+             "particles (start / end) | gas particles (start / max) | steps | wall [s] | "
+             "threads | interface V_gas/V_water |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for folder, (case, columns, table, summary) in runs.items():
         v = case_values(case)
         col = {name: table[:, k] for k, name in enumerate(columns)}
         ratio = col["interface_volume_ratio"]
         gas = col["gas_particles"]
+        initial = col["radius_m"][0] / v["bubble_radius"]
         lines.append(f"| {case['name']} | {v['dx']:.4g} | {v['c0']:g} | {v['gas_density']:g} | "
-                     f"{summary.get('record', {}).get('n_items_start', '-')} / "
+                     f"{initial:.4f} | {summary.get('record', {}).get('n_items_start', '-')} / "
                      f"{summary['n_items']} | {int(gas[0])} / {int(gas.max())} | "
                      f"{summary['n_steps']} | {summary['wall_s']:.0f} | {summary['threads']} | "
                      f"{np.nanmin(ratio):.2f} - {np.nanmax(ratio):.2f} |")
@@ -191,8 +198,8 @@ def main():
     for name, e_r, e_t in verdicts:
         ok_r = abs(e_r) <= RADIUS_TOLERANCE
         ok_t = math.isfinite(e_t) and abs(e_t) <= PERIOD_TOLERANCE
-        lines.append(f"- {name}: R_max {100 * e_r:+.2f} % ({'within' if ok_r else 'outside'} "
-                     f"2 %), first period {100 * e_t:+.2f} % "
+        lines.append(f"- {name}: R_max {_pct(e_r)} ({'within' if ok_r else 'outside'} "
+                     f"2 %), first period {_pct(e_t)} "
                      f"({'within' if ok_t else 'outside'} 3 %)")
     lines += ["", "![R(t)](free_radius.png)", "", "![snapshots](free_snapshots.png)", ""]
     (out / "RESULTS.md").write_text("\n".join(lines))

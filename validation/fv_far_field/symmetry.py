@@ -2,7 +2,7 @@
 
 All runs start from the same remap of the 1D Lagrangian TNT reference (0.04 kg, shock at
 5 r0, ``profile_from_spherical1d``) with cell-mean initial states, and read the gauges at
-R/r0 = 7 and 9 on the grid axis and the grid diagonal.  The acceptance (issue 5): within 2 %
+R/r0 = 7 and 9 on the grid axis and the grid diagonal.  The acceptance: within 2 %
 in peak overpressure and 1 % in half-peak arrival time of the 1D spherical run at the same
 spacing.
 
