@@ -7,6 +7,7 @@ between steps, ids keep growing), and a two-phase bubble next to a wall whose ga
 particles split (its bubble.csv, with the jet tip and the wall gauges, byte for byte too).  Each killed run, resumed, must end with every array of
 its final checkpoint, every field frame and gauges.csv byte for byte equal to an
 uninterrupted run of the same case in another process (one thread both)."""
+import json
 import os
 import random
 import shutil
@@ -77,6 +78,10 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(name, tmp_path):
         columns, table = read_bubble(ref / "bubble.csv")
         gas = table[:, columns.index("gas_particles")]
         assert gas[-1] > gas[0], "no gas particle split during the run"
+        # every step reflects and counts the particles that crossed the wall (a symmetry
+        # plane): none did
+        summary = json.loads((ref / "summary.json").read_text())
+        assert summary["conservation"]["final"]["mirror_reflections"] == 0
     if name == "channel-2d":
         # particles did come and go: the ids run past the initial count and the count of
         # rows differs between frames or from the ids handed out

@@ -9,7 +9,12 @@ Tait gas p = p_g0 (rho/rho_g0)^gamma_g and Tait water, free outer node at p_inf)
 from the state the SPH case starts from (both phases at rest, the water with the
 incompressible shell's pressure field), and prints the first-period figures of both::
 
-    python validation/bubble/compressible_shell.py [--c0 600 1480] [--cells-per-radius 100]
+    python validation/bubble/compressible_shell.py [--c0 600 1480] [--gas-density 36 3.6]
+                                                   [--cells-per-radius 100]
+
+Unlike the Rayleigh-Plesset and Keller-Miksis equations, the 1D model carries the gas's
+inertia and its finite sound speed, so it also tells how much the gas density (36 kg/m^3
+by default, 3.6 for a ten times lighter gas at the same pressure) moves the period.
 
 The 1D run takes a few minutes at 100 cells per R0.  Its R(t) carries the acoustic
 ringing of the closed shell (the free surface reflects), so the extrema are read from the
@@ -53,12 +58,12 @@ def shell_state(model, gas, water, outer_radius):
     model.node_mass[1:] += 0.5 * model.cell_mass
 
 
-def lagrangian_history(c0, cells_per_radius, outer_radius, t_end):
+def lagrangian_history(c0, gas_density, cells_per_radius, outer_radius, t_end):
     water = tait_params(WATER_DENSITY, c0, 7.0, p_ref=AMBIENT)
-    gas_sound = math.sqrt(GAS_GAMMA * GAS_PRESSURE / GAS_DENSITY)
-    gas = tait_params(GAS_DENSITY, gas_sound, GAS_GAMMA, p_ref=GAS_PRESSURE)
-    model = SphericalCharge1D(charge_mass=4.0 / 3.0 * math.pi * R0 ** 3 * GAS_DENSITY,
-                              charge_density=GAS_DENSITY, cell_size=R0 / cells_per_radius,
+    gas_sound = math.sqrt(GAS_GAMMA * GAS_PRESSURE / gas_density)
+    gas = tait_params(gas_density, gas_sound, GAS_GAMMA, p_ref=GAS_PRESSURE)
+    model = SphericalCharge1D(charge_mass=4.0 / 3.0 * math.pi * R0 ** 3 * gas_density,
+                              charge_density=gas_density, cell_size=R0 / cells_per_radius,
                               outer_radius=outer_radius, outer_boundary="free",
                               charge_material=(TAIT, gas), water_material=(TAIT, water),
                               ambient_pressure=AMBIENT, cfl=0.5)
@@ -86,6 +91,7 @@ def first_period(t, r, window):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--c0", type=float, nargs="+", default=[600.0, 1480.0])
+    parser.add_argument("--gas-density", type=float, nargs="+", default=[GAS_DENSITY])
     parser.add_argument("--cells-per-radius", type=int, default=100)
     args = parser.parse_args()
     outer = DOMAIN_RADII * R0
@@ -97,11 +103,12 @@ def main():
           f"{'period [s]':>10s}")
     print(f"{'Rayleigh-Plesset shell':32s} {ref.max_radius / R0:9.4f} {ref.time_of_max:10.4f} "
           f"{ref.min_radius / R0:9.4f} {ref.time_of_min:10.4f}")
-    for c0 in args.c0:
+    for c0, gas_density in ((c, g) for c in args.c0 for g in args.gas_density):
         start = time.perf_counter()
-        t, r = lagrangian_history(c0, args.cells_per_radius, outer, 1.2 * ref.time_of_min)
+        t, r = lagrangian_history(c0, gas_density, args.cells_per_radius, outer,
+                                  1.2 * ref.time_of_min)
         r_max, t_max, r_min, t_min = first_period(t, r, R0 / c0)
-        label = f"1D Lagrangian Tait, c0 = {c0:g}"
+        label = f"1D Lagrangian, c0 {c0:g}, gas {gas_density:g}"
         print(f"{label:32s} {r_max / R0:9.4f} {t_max:10.4f} {r_min / R0:9.4f} {t_min:10.4f}"
               f"   ({100 * (r_max / ref.max_radius - 1):+.2f} %, "
               f"{100 * (t_min / ref.time_of_min - 1):+.2f} % against the shell; "
