@@ -25,14 +25,15 @@ in 2D and z = 0 in (r, z) (the wall perpendicular to the axis), and the water is
 of the disc or ball of radius ``domain_radius`` about the centre above the wall.  The wall
 is a symmetry plane (the solver's mirror images): for the inviscid model a free-slip rigid
 wall and a mirror plane are the same boundary (the method of images: the flow of a bubble
-and its image has no normal velocity on the plane), and no particle can cross it (a
-particle's image repels it; a run stops if one does).  The line x = 0 (2D) or the axis
-((r, z)) is the other symmetry plane.  The initial water pressure is p_inf + (p_g0 -
-p_inf) (f(d) + f(d')) / (1 + f(2 d0)), at most p_g0, with f the free-field shape below at
-the distances d from the bubble's centre and d' from its image: harmonic where it is below
-p_g0, with no normal gradient at the wall, about p_inf at the outer surface and within
-about 10 % of p_g0 on the bubble at d0 = R0 (p_g0 at the wall, 0.89 p_g0 at the far pole
-in 2D), so that the water starts without a strong acoustic transient.  Wall gauges read the pressure on the
+and its image has no normal velocity on the plane).  A particle that crosses a symmetry
+plane is reflected back and counted (``SPHConfig.reflect_at_mirrors``; summary.json's
+``mirror_reflections``).  The line x = 0 (2D) or the axis ((r, z)) is the other symmetry
+plane.  The initial water pressure is p_inf + (p_g0 - p_inf) (f(d) + f(d')) / (1 +
+f(2 d0)), at most p_g0, with f the free-field shape below at the distances d from the
+bubble's centre and d' from its image: harmonic where it is below p_g0, with no normal
+gradient at the wall, about p_inf at the outer surface and within about 10 % of p_g0 on
+the bubble at d0 = R0 (p_g0 at the wall, 0.89 p_g0 at the far pole in 2D), so that the
+water starts without a strong acoustic transient.  Wall gauges read the pressure on the
 wall at 0, 1 and 2 R0 from the axis; ``bubble.csv`` also has the jet tip on the axis.
 
 **Initial state.**  The gas at rest at rho_g0; the water at rest with the pressure field
@@ -253,7 +254,7 @@ def centre_height(case):
     return case["wall_distance"] if is_wall(case) else 0.0
 
 
-def build_bubble(case):
+def build(case):
     """Solver and gauges of a bubble case: the quarter plane (2D) or the half space z >= 0
     of the meridian plane ((r, z)) about a free bubble, or the water above the wall
     (module docstring); symmetry planes on both axes."""
@@ -297,9 +298,9 @@ def gauges(case):
     return out
 
 
-def bubble_callbacks(case, solver, run_dir=None):
-    """Gas splitting and merging, then the bubble record (with the jet tip on the axis and
-    the wall gauges in the wall cases)."""
+def callbacks(case, solver, out=None):
+    """Gas splitting and merging, then the bubble record in the run folder ``out`` (with
+    the jet tip on the axis and the wall gauges in the wall cases)."""
     axisymmetric = is_axisymmetric(case)
     wall = is_wall(case)
     # the simulated part is a quarter plane, a half plane above the wall, the half meridian
@@ -310,7 +311,7 @@ def bubble_callbacks(case, solver, run_dir=None):
             BubbleRecord(solver, [GAS], copies, mirror_axes=(0,) if wall else (0, 1),
                          radius_dim=3 if axisymmetric else 2,
                          jet_axis=(1, -1, case["dx"]) if wall else None,
-                         gauges=wall_gauges(case), run_dir=run_dir,
+                         gauges=wall_gauges(case), run_dir=out,
                          record_dt=case["bubble_dt"])]
 
 
@@ -336,10 +337,3 @@ def check(case):
                         f"inside the bubble: it must be at least bubble_radius "
                         f"({case['bubble_radius']:g} m)")
 
-
-def build(case):
-    return build_bubble(case)
-
-
-def callbacks(case, solver, out=None):
-    return bubble_callbacks(case, solver, run_dir=out)
