@@ -4,9 +4,10 @@
 (two solvers in one state, SPH sub-steps inside the FV step), the FV shock tube, the open
 channel whose particles are added and removed during the run (the particle count changes
 between steps, ids keep growing), and a two-phase bubble next to a wall whose gas
-particles split (its bubble.csv, with the jet tip and the wall gauges, byte for byte too).  Each killed run, resumed, must end with every array of
-its final checkpoint, every field frame and gauges.csv byte for byte equal to an
-uninterrupted run of the same case in another process (one thread both)."""
+particles split (its bubble.csv, with the jet tip and the wall gauges, byte for byte
+too).  Each killed run, resumed, must end with every array of its final checkpoint, every
+field frame and gauges.csv byte for byte equal to an uninterrupted run of the same case in
+another process (one thread both)."""
 import json
 import os
 import random

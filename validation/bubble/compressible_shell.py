@@ -26,28 +26,21 @@ import time
 
 import numpy as np
 
-from hybrid_uwx.eos.core import TAIT, density_from_pressure, tait_params
-from hybrid_uwx.reference.bubble import rayleigh_plesset
+from hybrid_uwx.cases import bubble
+from hybrid_uwx.eos.core import TAIT, density_from_pressure
+from hybrid_uwx.io.case import load_case
 from hybrid_uwx.reference.spherical1d import SphericalCharge1D, cell_volumes
 
-# the case's defaults (hybrid_uwx/cases/_bubble.toml, bubble-free-axisym.toml)
-R0 = 0.556
-GAS_PRESSURE = 3.0e6
-AMBIENT = 1.0e5
-GAS_DENSITY = 36.0
-GAS_GAMMA = 1.4
-WATER_DENSITY = 1000.0
-DOMAIN_RADII = 8.0  # domain_radius in R0
+CASE = "bubble-free-axisym"
 
 
-def shell_state(model, gas, water, outer_radius):
-    """Set the cell masses so that the water starts with the incompressible shell's
-    pressure at rest (the SPH case's initial state); the gas at p_g0."""
+def shell_state(model, case, gas, water):
+    """Set the cell masses so that the 1D run starts from the SPH case's initial state
+    (``cases.bubble.initial_pressure``: the water at the incompressible shell's pressure at
+    rest; the gas at p_g0)."""
     centres = model.cell_centres()
-    shape = ((1.0 / np.maximum(centres, R0) - 1.0 / outer_radius)
-             / (1.0 / R0 - 1.0 / outer_radius))
-    pressure = np.where(model.material == 0, GAS_PRESSURE,
-                        AMBIENT + (GAS_PRESSURE - AMBIENT) * np.clip(shape, 0.0, None))
+    pressure = np.where(model.material == 0, case["gas_pressure"],
+                        bubble.initial_pressure(case, centres, 3))
     density = np.array([density_from_pressure(TAIT, gas if m == 0 else water, p, 0.0)
                         for m, p in zip(model.material, pressure)])
     volume = np.empty(centres.size)
@@ -58,16 +51,17 @@ def shell_state(model, gas, water, outer_radius):
     model.node_mass[1:] += 0.5 * model.cell_mass
 
 
-def lagrangian_history(c0, gas_density, cells_per_radius, outer_radius, t_end):
-    water = tait_params(WATER_DENSITY, c0, 7.0, p_ref=AMBIENT)
-    gas_sound = math.sqrt(GAS_GAMMA * GAS_PRESSURE / gas_density)
-    gas = tait_params(gas_density, gas_sound, GAS_GAMMA, p_ref=GAS_PRESSURE)
-    model = SphericalCharge1D(charge_mass=4.0 / 3.0 * math.pi * R0 ** 3 * gas_density,
-                              charge_density=gas_density, cell_size=R0 / cells_per_radius,
-                              outer_radius=outer_radius, outer_boundary="free",
+def lagrangian_history(case, cells_per_radius, t_end):
+    """(t, R) of the bubble wall in the 1D run of ``case``'s physics and domain."""
+    mats = bubble.materials(case)
+    water, gas = mats.params[bubble.WATER], mats.params[bubble.GAS]
+    r0, rho_g = case["bubble_radius"], case["gas_density"]
+    model = SphericalCharge1D(charge_mass=4.0 / 3.0 * math.pi * r0 ** 3 * rho_g,
+                              charge_density=rho_g, cell_size=r0 / cells_per_radius,
+                              outer_radius=case["domain_radius"], outer_boundary="free",
                               charge_material=(TAIT, gas), water_material=(TAIT, water),
-                              ambient_pressure=AMBIENT, cfl=0.5)
-    shell_state(model, gas, water, outer_radius)
+                              ambient_pressure=case["ambient_pressure"], cfl=0.5)
+    shell_state(model, case, gas, water)
     wall = model.interface_node
     times, radii = [0.0], [model.radius[wall]]
     while model.time < t_end:
@@ -89,27 +83,28 @@ def first_period(t, r, window):
 
 
 def main():
+    defaults = load_case(CASE)
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--c0", type=float, nargs="+", default=[600.0, 1480.0])
-    parser.add_argument("--gas-density", type=float, nargs="+", default=[GAS_DENSITY])
+    parser.add_argument("--gas-density", type=float, nargs="+",
+                        default=[defaults["gas_density"]])
     parser.add_argument("--cells-per-radius", type=int, default=100)
     args = parser.parse_args()
-    outer = DOMAIN_RADII * R0
-    ref = rayleigh_plesset(R0, GAS_PRESSURE, AMBIENT, density=WATER_DENSITY, gamma=GAS_GAMMA,
-                           outer_radius=outer)
-    print(f"bubble-free-axisym physics, domain {DOMAIN_RADII:g} R0, "
+    r0 = defaults["bubble_radius"]
+    ref = bubble.reference(defaults, 3)
+    print(f"{CASE} physics at its defaults, domain {defaults['domain_radius'] / r0:g} R0, "
           f"{args.cells_per_radius} cells per R0 in the 1D run")
     print(f"{'model':32s} {'R_max/R0':>9s} {'t_max [s]':>10s} {'R_min/R0':>9s} "
           f"{'period [s]':>10s}")
-    print(f"{'Rayleigh-Plesset shell':32s} {ref.max_radius / R0:9.4f} {ref.time_of_max:10.4f} "
-          f"{ref.min_radius / R0:9.4f} {ref.time_of_min:10.4f}")
+    print(f"{'Rayleigh-Plesset shell':32s} {ref.max_radius / r0:9.4f} {ref.time_of_max:10.4f} "
+          f"{ref.min_radius / r0:9.4f} {ref.time_of_min:10.4f}")
     for c0, gas_density in ((c, g) for c in args.c0 for g in args.gas_density):
+        case = load_case(CASE, {"c0": c0, "gas_density": gas_density})
         start = time.perf_counter()
-        t, r = lagrangian_history(c0, gas_density, args.cells_per_radius, outer,
-                                  1.2 * ref.time_of_min)
-        r_max, t_max, r_min, t_min = first_period(t, r, R0 / c0)
+        t, r = lagrangian_history(case, args.cells_per_radius, 1.2 * ref.time_of_min)
+        r_max, t_max, r_min, t_min = first_period(t, r, r0 / c0)
         label = f"1D Lagrangian, c0 {c0:g}, gas {gas_density:g}"
-        print(f"{label:32s} {r_max / R0:9.4f} {t_max:10.4f} {r_min / R0:9.4f} {t_min:10.4f}"
+        print(f"{label:32s} {r_max / r0:9.4f} {t_max:10.4f} {r_min / r0:9.4f} {t_min:10.4f}"
               f"   ({100 * (r_max / ref.max_radius - 1):+.2f} %, "
               f"{100 * (t_min / ref.time_of_min - 1):+.2f} % against the shell; "
               f"{time.perf_counter() - start:.0f} s)")
