@@ -29,11 +29,17 @@ def _default_out(case_name):
 
 
 def _cmd_run(args):
+    # under an MPI launcher rank 0 runs the case, the other ranks serve its solver calls
+    from .parallel import run_on_ranks
+    _set_threads(args.threads)
+    return run_on_ranks(_run_case, args)
+
+
+def _run_case(args):
     # the driver (numba, h5py) is imported only once the input is known to be good, so
     # that bad input is answered quickly
     from .errors import UserError
     from .io.case import load_case
-    _set_threads(args.threads)
     if args.resume:
         if args.case or args.set or args.out:
             raise UserError("--resume takes the run folder only (no case, --set or --out); "
@@ -111,6 +117,9 @@ def _cmd_cases(args):
 
 def _cmd_info(args):
     from .io.records import run_record
+    from .parallel import library_summary, world
+    if world() is not None and not world().is_root:
+        return 0  # under mpiexec rank 0 speaks for all
     rec = run_record()
     print(f"hybrid-uwx {rec['version']} (git {rec['git_commit'] or 'n/a'})")
     for name, version in rec["dependencies"].items():
@@ -118,6 +127,13 @@ def _cmd_info(args):
     print(f"  threads      {rec['threads']}")
     print(f"  threading    {rec['threading_layer']}")
     print(f"  host         {rec['host']} ({rec['platform']})")
+    mpi = library_summary()
+    if mpi is None:
+        print("  mpi          mpi4py not installed (pip install 'hybrid-uwx[mpi]')")
+    else:
+        print(f"  mpi4py       {mpi['mpi4py']}")
+        print(f"  mpi          {mpi['library']}")
+        print(f"  ranks        {mpi['ranks']}")
     return 0
 
 

@@ -47,6 +47,17 @@ def primitive_health(rho, vel, p, e, p_min, cell_positions):
             f"internal energy {e[i]:.6g}")
 
 
+def mesh_fields(mesh, material, rho, vel, p, e):
+    """``FVSolver.fields`` of the primitives (rho, velocity (n, 3), p, e) over the interior
+    cells of ``mesh`` in C order."""
+    n = rho.size
+    return {"edges": [edge.copy() for edge in mesh.edges],
+            "position": mesh.cell_positions(), "density": rho, "pressure": p,
+            "velocity": vel, "internal_energy": e,
+            "material": np.full(n, material, dtype=np.int32),
+            "kind": np.zeros(n, dtype=np.int32)}
+
+
 class FVSolver:
     """Finite-volume solver on a structured mesh.
 
@@ -130,6 +141,9 @@ class FVSolver:
             self._edge_flux.append(np.zeros((lines, 2, 5)))
         self._outflow_step = np.zeros(self.nvar)
         self.outflow = np.zeros(self.nvar)
+        # which (axis, side) faces are the domain's outer faces, counted in the outflow (a
+        # block of a decomposed grid, ``hybrid_uwx.parallel``, shares some with its neighbours)
+        self.outer_sides = np.ones((3, 2), dtype=bool)
         self._ghost_cache = {}
         self._W_time = None
         # ``stage_hook(U_s, t_s)``, when set, may overwrite cells of each RK stage value U_s
@@ -204,7 +218,9 @@ class FVSolver:
         # face frame (normal d, tangential o1, o2) to mesh axes; outward: high minus low
         o1 = 1 if d == 0 else 0
         o2 = 2 if d != 2 else 1
-        net = edge[:, 1, :].sum(axis=0) - edge[:, 0, :].sum(axis=0)
+        high = edge[:, 1, :].sum(axis=0) if self.outer_sides[d, 1] else np.zeros(5)
+        low = edge[:, 0, :].sum(axis=0) if self.outer_sides[d, 0] else np.zeros(5)
+        net = high - low
         step = self._outflow_step
         step[0] += weight * dt * net[0]
         for axis, v in ((d, 1), (o1, 2), (o2, 3)):
@@ -302,13 +318,7 @@ class FVSolver:
         """The mesh as a rectilinear grid (``io.fields``): its ``edges`` in mesh coordinates
         and the cell data in C order over the interior cells; ``position``, the cell
         centres, for readers that take the cells as points (the output leaves it out)."""
-        rho, vel, p, e = self.primitive_fields()
-        n = rho.size
-        return {"edges": [edge.copy() for edge in self.mesh.edges],
-                "position": self.mesh.cell_positions(), "density": rho, "pressure": p,
-                "velocity": vel, "internal_energy": e,
-                "material": np.full(n, self.material, dtype=np.int32),
-                "kind": np.zeros(n, dtype=np.int32)}
+        return mesh_fields(self.mesh, self.material, *self.primitive_fields())
 
     def sample(self, points, names=("pressure",)):
         """Fields at points (m, 3): {name: array} for names among "pressure", "density",
