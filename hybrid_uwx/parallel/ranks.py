@@ -17,6 +17,8 @@ import signal
 import sys
 import traceback
 
+import numpy as np
+
 from ..errors import Interrupted, RunFailure, UserError
 from ..fv.solver import FVSolver
 from ..fv import flux, kernels
@@ -69,26 +71,30 @@ def distribute(solver, case_name="run"):
     periodic = [solver.boundaries[(d, 0)].kind == "periodic"
                 and solver.boundaries[(d, 1)].kind == "periodic" for d in range(mesh.ndim)]
     layout = layout_for(mesh, comm.size, periodic)
-    shape = mesh.shape
-    rho, vel, p, _ = solver.primitive_fields()
-    vel = vel[:, :mesh.ndim]
-    U = mesh.interior(solver.U)
-    pieces = []
-    for rank in range(comm.size):
-        start, stop = layout.bounds(rank)
-        cells = tuple(slice(int(a), int(b)) for a, b in zip(start, stop))
-
-        def block(a, trailing=()):
-            return a.reshape(shape + trailing)[cells].reshape((-1,) + trailing).copy()
-
-        pieces.append({"layout": layout, "mesh": mesh, "kind": solver.kind,
-                       "params": solver.params, "boundaries": solver.boundaries,
-                       "settings": _settings(solver), "density": block(rho),
-                       "velocity": block(vel, (mesh.ndim,)), "pressure": block(p),
-                       "U": U[(slice(None),) + cells].copy(), "steps": solver._steps,
-                       "outflow": solver.outflow.copy() if rank == 0 else 0.0 * solver.outflow})
+    primitives = solver.primitive_fields()
+    pieces = [_piece(solver, primitives, layout, rank) for rank in range(comm.size)]
     comm.bcast((START, ()))
     return DistributedFVSolver(_build_block(comm, comm.scatter(pieces)), _send(comm))
+
+
+def _piece(solver, primitives, layout, rank):
+    """What rank ``rank`` needs to build its block of ``solver``: the grid, the scheme,
+    the block's initial ``primitives`` (``FVSolver.primitive_fields``) and conservative
+    state; the root's block carries the outflow so far."""
+    mesh = solver.mesh
+    start, stop = layout.bounds(rank)
+    cells = tuple(slice(int(a), int(b)) for a, b in zip(start, stop))
+
+    def block(a, trailing=()):
+        return a.reshape(mesh.shape + trailing)[cells].reshape((-1,) + trailing).copy()
+
+    rho, vel, p, _ = primitives
+    return {"layout": layout, "mesh": mesh, "kind": solver.kind, "params": solver.params,
+            "boundaries": solver.boundaries, "settings": _settings(solver),
+            "density": block(rho), "velocity": block(vel[:, :mesh.ndim], (mesh.ndim,)),
+            "pressure": block(p), "U": mesh.interior(solver.U)[(slice(None),) + cells].copy(),
+            "steps": solver._steps,
+            "outflow": solver.outflow.copy() if rank == 0 else np.zeros_like(solver.outflow)}
 
 
 def _build_block(comm, piece):
@@ -143,5 +149,6 @@ def run_on_ranks(task, *args):
         traceback.print_exc()
         sys.stderr.flush()
         comm.abort(1)
+        raise  # (MPI_Abort does not return; should it, the error still ends the rank)
     comm.bcast((STOP, ()))
     return result
