@@ -104,8 +104,10 @@ def test_shock_tube_on_ranks_gives_the_fields_gauges_and_state_of_one_process(
     out = _run(ranks, TUBE, tmp_path / f"ranks{ranks}")
     assert _difference(tube_alone, out) <= TOLERANCE
     assert _relative(_final_state(tube_alone), _final_state(out)) <= TOLERANCE
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["record"]["mpi_ranks"] == ranks and summary["n_items"] == 400
     one = json.loads((tube_alone / "summary.json").read_text())["conservation"]["final"]
-    many = json.loads((out / "summary.json").read_text())["conservation"]["final"]
+    many = summary["conservation"]["final"]
     for total in ("mass", "energy", "accounted_mass", "accounted_energy"):
         assert many[total] == pytest.approx(one[total], rel=1e-9)
 
@@ -152,6 +154,17 @@ def test_a_case_whose_solver_is_not_decomposed_stops_with_one_line(tmp_path):
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "does not run on 2 MPI ranks" in lines[0], proc.stderr
+
+
+def test_a_failing_state_stops_every_rank_with_the_one_process_message(tmp_path):
+    """Sod's right state (0.1 Pa) below min_pressure: the message names the global cell,
+    rank 0 writes failure.h5, and every rank ends."""
+    proc = _launch(2, CLI + ["run", "shocktube-fv", "--set", "min_pressure=0.5", "--out",
+                             str(tmp_path / "fails"), "--quiet"])
+    assert proc.returncode == 2
+    assert "initial state: cell 200 at [0.50125, 0.0, 0.0]: pressure 0.1 Pa" in proc.stderr
+    with h5py.File(tmp_path / "fails" / "failure.h5", "r") as f:
+        assert f["pressure"].shape == (400,)
 
 
 def test_more_ranks_than_the_grid_holds_stop_with_one_line(tmp_path):

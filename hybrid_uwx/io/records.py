@@ -70,9 +70,17 @@ def threading_layer():
         return f"unavailable ({type(err).__name__}: {err})"
 
 
+def mpi_ranks():
+    """The MPI ranks this run spans: 1 for a single process (``hybrid_uwx.parallel``)."""
+    from ..parallel.comm import world
+    comm = world()
+    return 1 if comm is None else comm.size
+
+
 def run_record():
     return {"version": __version__, "git_commit": git_commit(),
             "dependencies": dependency_versions(), "threads": numba.get_num_threads(),
+            "mpi_ranks": mpi_ranks(),
             "threading_layer": threading_layer(), "host": socket.gethostname(),
             "platform": platform.platform(), "command": sys.argv}
 
