@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import parallel
+from .parallel.split import distribute
 from .core import callbacks
 from .core.loop import TimeLoop
 from .errors import Interrupted, RunFailure, UserError
@@ -134,7 +134,7 @@ def run(case, out="runs/out", resume=False, quiet=False, extra_callbacks=()):
             found = None
             (out / "case.toml").write_text(case.to_toml())
         solver, gauges = case.build()
-        solver = parallel.distribute(solver, case.name)
+        solver = distribute(solver, case.name)
         module = importlib.import_module(f"hybrid_uwx.cases.{case.setup}")
         if hasattr(module, "callbacks"):
             extra_callbacks = list(module.callbacks(case, solver, out)) + list(extra_callbacks)

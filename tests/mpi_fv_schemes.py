@@ -14,7 +14,8 @@ from hybrid_uwx.eos import IDEAL_GAS, ideal_gas_params
 from hybrid_uwx.fv.boundary import Boundary
 from hybrid_uwx.fv.mesh import box_mesh
 from hybrid_uwx.fv.solver import FVSolver
-from hybrid_uwx.parallel import distribute, run_on_ranks
+from hybrid_uwx.parallel import run_on_ranks
+from hybrid_uwx.parallel.split import distribute
 
 SCHEMES = {"rk2-mc": dict(time_scheme="rk2", limiter="mc"),
            "rk3-weno5": dict(time_scheme="rk3", limiter="weno5"),

@@ -73,7 +73,8 @@ def test_a_single_process_never_imports_mpi4py():
     env = {k: v for k, v in os.environ.items()
            if not k.startswith(("PMI_", "PMIX_", "OMPI_", "MPI_LOCAL", "HYBRID_UWX_MPI"))}
     code = ("import sys; import hybrid_uwx.cli, hybrid_uwx.driver; "
-            "from hybrid_uwx.parallel import distribute, world; "
+            "from hybrid_uwx.parallel import world; "
+            "from hybrid_uwx.parallel.split import distribute; "
             "assert world() is None and distribute('solver') == 'solver'; "
             "assert 'mpi4py' not in sys.modules, 'mpi4py imported'")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -52,8 +52,7 @@ class BlockFVSolver(FVSolver):
                   if layout.neighbour(comm.rank, d, s) is not None}
         # a shared face's ghosts are overwritten by the halo exchange after the boundary
         # conditions have run; "outflow" only gives them a harmless provisional value
-        local = {key: (Boundary("outflow") if key in shared else bc)
-                 for key, bc in (boundaries or {}).items()}
+        local = {key: bc for key, bc in (boundaries or {}).items() if key not in shared}
         local.update({key: Boundary("outflow") for key in shared})
         super().__init__(block, kind, params, density, velocity, pressure,
                          boundaries=local, **settings)
@@ -116,7 +115,7 @@ class BlockFVSolver(FVSolver):
         return self.comm.gather(FVSolver.health(self))
 
     def reduce_soundness(self, min_pressure):
-        """True on the root when no block has a cell ``callbacks.state_problem`` would
+        """True (on every rank) when no block has a cell ``callbacks.state_problem`` would
         name: finite fields, density > 0, pressure >= min_pressure, a sound EOS state."""
         rho, vel, p, e = self.primitive_fields()
         sound = (FVSolver.health(self) is None and np.isfinite(vel).all()
@@ -134,14 +133,13 @@ class BlockFVSolver(FVSolver):
         grid, any rank count); the root's block carries the whole outflow."""
         pieces = None
         if self.comm.is_root:
-            mesh = self.global_mesh
-            inner = mesh.interior(np.asarray(state["U"]))
+            inner = self.global_mesh.interior(np.asarray(state["U"]))
+            outflow = np.asarray(state.get("outflow", np.zeros(self.nvar)), float)
             pieces = []
             for rank in range(self.comm.size):
                 start, stop = self.layout.bounds(rank)
                 index = (slice(None),) + tuple(slice(int(a), int(b))
                                                for a, b in zip(start, stop))
-                outflow = np.asarray(state.get("outflow", np.zeros(self.nvar)), float)
                 pieces.append({"time": state["time"], "steps": state.get("steps", 0),
                                "U": np.ascontiguousarray(inner[index]),
                                "outflow": outflow if rank == 0 else np.zeros(self.nvar)})
@@ -153,7 +151,7 @@ class BlockFVSolver(FVSolver):
 
 class DistributedFVSolver:
     """The root's ``core.protocol.Solver`` over all blocks: each call sends its command to
-    the other ranks (``ranks.serve``), runs the same collective method of the root's block
+    the other ranks (``send(name, args)``, which ``ranks.serve`` receives), runs the same collective method of the root's block
     and assembles the whole grid's answer (module docstring)."""
 
     def __init__(self, block, send):
