@@ -21,12 +21,15 @@ from hybrid_uwx.io.checkpoint import checkpoint_paths
 from hybrid_uwx.io.fields import read_fields
 from hybrid_uwx.io.gauges import read_gauges
 
+# the launcher installed beside this Python (the mpich wheel's), else the first on PATH
+MPIEXEC = shutil.which("mpiexec", path=os.pathsep.join([str(Path(sys.executable).parent),
+                                                        os.environ.get("PATH", "")]))
 pytestmark = [
     pytest.mark.mpi,
     pytest.mark.skipif(importlib.util.find_spec("mpi4py") is None,
                        reason="mpi4py is not installed (pip install 'hybrid-uwx[mpi]')"),
-    pytest.mark.skipif(shutil.which("mpiexec") is None,
-                       reason="no mpiexec on PATH (pip install 'hybrid-uwx[mpi]')"),
+    pytest.mark.skipif(MPIEXEC is None, reason="no mpiexec beside Python or on PATH "
+                       "(pip install 'hybrid-uwx[mpi]')"),
 ]
 
 CLI = [sys.executable, "-m", "hybrid_uwx.cli"]
@@ -47,8 +50,9 @@ def _environment():
     return env
 
 
-def _launch(ranks, argv, timeout=120):
-    prefix = [shutil.which("mpiexec"), "-n", str(ranks)] if ranks > 1 else []
+def _launch(ranks, argv, timeout=600):
+    # (the timeout only guards against a hang: a cold numba cache compiles for minutes)
+    prefix = [MPIEXEC, "-n", str(ranks)] if ranks > 1 else []
     proc = subprocess.run(prefix + argv, capture_output=True, text=True, timeout=timeout,
                           env=_environment())
     return proc

@@ -74,13 +74,6 @@ class Communicator:
         self._comm.Reduce(send, recv, op=self._mpi.SUM, root=0)
         return recv
 
-    def allreduce_sum(self, values):
-        """Element sum over the ranks of a float64 vector, on every rank."""
-        send = np.ascontiguousarray(values, dtype=np.float64)
-        recv = np.empty_like(send)
-        self._comm.Allreduce(send, recv, op=self._mpi.SUM)
-        return recv
-
     def allreduce_min(self, value):
         """The smallest of one float per rank, on every rank; NaN if any rank has NaN (MPI's
         MIN leaves NaN to the order of the comparisons).  Exact: a minimum rounds nothing."""
