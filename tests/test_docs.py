@@ -23,7 +23,7 @@ def test_readme_starts_with_the_install_and_test_commands():
     lines = (ROOT / "README.md").read_text().splitlines()
     block = lines[lines.index("```") + 1:][:2]
     assert block[0].startswith("pip install . && hybrid-uwx run")
-    assert block[1].startswith('pip install ".[test]" && python -m pytest -q')
+    assert block[1].startswith('pip install ".[test,mpi]" && python -m pytest -q')
     assert len(lines) <= 80
 
 
