@@ -147,6 +147,31 @@ def test_ring_daughters_carry_the_masses_of_their_sub_cells():
     np.testing.assert_allclose(area, dr * dz / 4, rtol=1e-13)
 
 
+def test_rings_next_to_the_axis_split_with_half_their_radius_as_offset():
+    """A ring nearer the axis than half its spacing (its cell would cross r = 0) splits
+    with the radial offset r/2: daughters at r/2 and 3r/2, every one at r > 0 with the
+    parent's density, a quarter of its meridian area, the masses summing to the parent's,
+    and the axial offset dz/4 as elsewhere."""
+    dr = dz = 0.1
+    rho = 3.0
+    centres = np.array([[0.02, 0.0], [0.049, 0.3]])
+    mass = 2.0 * math.pi * centres[:, 0] * rho * dr * dz
+    s = make_particles(centres, density=rho, mass=mass, smoothing_length=0.2, material=GAS)
+    assert sm.split_rows(s, [GAS], dr, 0.5, axisymmetric=True).tolist() == [0, 1]
+    sm.split(s, np.arange(2), axisymmetric=True)
+    r, z = s.position[:, 0], s.position[:, 1]
+    for k, (r_p, z_p) in enumerate(centres):
+        d = slice(4 * k, 4 * k + 4)
+        np.testing.assert_allclose(np.sort(r[d]), [r_p / 2] * 2 + [1.5 * r_p] * 2,
+                                   rtol=1e-14)
+        np.testing.assert_allclose(np.sort(z[d]), [z_p - dz / 4] * 2 + [z_p + dz / 4] * 2,
+                                   rtol=1e-14, atol=1e-15)
+        assert s.mass[d].sum() == pytest.approx(mass[k], rel=1e-14)
+    np.testing.assert_allclose(s.density, rho)
+    area = s.mass / (2.0 * math.pi * r * s.density)
+    np.testing.assert_allclose(area, dr * dz / 4, rtol=1e-13)
+
+
 def totals(s):
     """Mass, momentum (d,), total energy sum m (e + u^2/2), mass moment sum m x (d,), and
     the scale sum m |u| of the momentum."""
@@ -270,6 +295,34 @@ def test_the_callback_runs_the_events_and_tells_the_solver():
     again = sm.GasSplitMerge(solver, GAS, dx)
     again.set_state(state)
     assert again.totals == callback.totals
+
+
+def test_rings_split_against_the_area_of_the_water_at_the_interface():
+    """(r, z): gas rings of meridian area 0.8 dx^2 below water rings of 0.3 dx^2 (the
+    area a water ring next to a bubble grown to 3.3 R0 has).  Against the lattice's dx^2
+    nothing splits (0.8 < 2); following the interface the reference is the water's 0.3
+    dx^2 (``interface_volumes``: the rows next to the other phase), so every gas ring splits
+    (0.8 > 2 x 0.3) and the interface ratio falls from 2.7 into [0.5, 2]."""
+    dx, rho_g, rho_w = 0.01, 1.2, 1000.0
+    x = lattice(8, 2, dx)
+    gas = x[:, 1] < 4 * dx
+    area = np.where(gas, 0.8, 0.3) * dx * dx
+    rho = np.where(gas, rho_g, rho_w)
+    s = make_particles(x, density=rho, mass=2.0 * math.pi * x[:, 0] * rho * area,
+                       smoothing_length=H_OVER_DX * dx, material=np.where(gas, GAS, WATER))
+    gas_area, water_area = sm.interface_volumes(s, [GAS], axisymmetric=True)
+    assert gas_area == pytest.approx(0.8 * dx * dx) and water_area == pytest.approx(0.3 * dx * dx)
+    solver = SimpleNamespace(particles=s, config=SimpleNamespace(axisymmetric=True),
+                             particles_changed=lambda: None)
+    fixed = sm.GasSplitMerge(solver, GAS, dx)
+    fixed(None)
+    assert fixed.totals == {"split": 0, "merged": 0}
+    following = sm.GasSplitMerge(solver, GAS, dx, follow_interface=True)
+    assert following.reference() == pytest.approx(math.sqrt(0.3) * dx)
+    following(None)
+    assert following.totals["split"] == int(gas.sum())
+    ratio = np.divide(*sm.interface_volumes(s, [GAS], axisymmetric=True))
+    assert 0.5 <= ratio <= 2.0
 
 
 def test_a_solver_run_goes_on_through_the_events():

@@ -248,6 +248,9 @@ def sph_config(case, lo, hi, axisymmetric, mirror_lo):
                      background_pressure=case["ambient_pressure"],
                      interface_materials=(WATER,) if case["interface_shift"] == "tangential"
                      else (), gradient_material=GAS,
+                     tensile_control=case["tensile_control"],
+                     own_phase_correction=case["water_correction"] == "own-phase",
+                     cavitation_pressure=case["cavitation_pressure"],
                      reflect_at_mirrors=True)
 
 
@@ -310,7 +313,7 @@ def callbacks(case, solver, out=None):
     # plane z >= 0 (the whole ball: 2 halves) or the meridian plane above the wall (1)
     copies = {(False, False): 4, (True, False): 2, (False, True): 2, (True, True): 1}[
         (axisymmetric, wall)]
-    return [GasSplitMerge(solver, [GAS], case["dx"]),
+    return [GasSplitMerge(solver, [GAS], case["dx"], follow_interface=True),
             BubbleRecord(solver, [GAS], copies, mirror_axes=(0,) if wall else (0, 1),
                          radius_dim=3 if axisymmetric else 2,
                          jet_axis=(1, -1, case["dx"]) if wall else None,

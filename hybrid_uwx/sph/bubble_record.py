@@ -29,16 +29,13 @@ import math
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from ..core.callbacks import TIME_TOLERANCE, Callback
 from .particles import FLUID
+from .split_merge import interface_volumes
 
 COLUMNS = ("time_s", "volume", "radius_m", "centroid_x_m", "centroid_y_m", "centroid_z_m",
            "jet_tip_m", "jet_speed_m_s", "interface_volume_ratio", "gas_particles")
-# a particle is at the interface when its nearest particle of the other phase lies within
-# this many of the larger of their two spacings
-INTERFACE_REACH = 1.5
 
 
 def gas_volume_and_centroid(particles, gas, dim):
@@ -132,23 +129,10 @@ class BubbleRecord(Callback):
 
     def _interface_ratio(self, s, gas):
         """Mean gas over mean water particle volume at the interface (module docstring)."""
-        water = np.flatnonzero((s.kind == FLUID) & ~np.isin(s.material, self.gas))
-        if gas.size == 0 or water.size == 0:
+        volumes = interface_volumes(s, self.gas, self.solver.config.axisymmetric)
+        if volumes is None:
             return math.nan
-        x = s.position
-        if self.solver.config.axisymmetric:
-            volume = s.mass / (2.0 * math.pi * np.abs(x[:, 0]) * s.density)
-        else:
-            volume = s.mass / s.density
-        spacing = volume ** (1.0 / s.dim)
-        near = []
-        for own, other in ((gas, water), (water, gas)):
-            d, k = cKDTree(x[other]).query(x[own], k=1)
-            reach = INTERFACE_REACH * np.maximum(spacing[own], spacing[other[k]])
-            near.append(own[d < reach])
-        if near[0].size == 0 or near[1].size == 0:
-            return math.nan
-        return float(volume[near[0]].mean() / volume[near[1]].mean())
+        return volumes[0] / volumes[1]
 
     # ------------------------------------------------------------------ callback protocol
     def start(self, loop):

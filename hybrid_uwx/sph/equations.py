@@ -78,9 +78,22 @@ into tension while the gas behind it was at several times its pressure (2D bubbl
 and recede, so the phases stay in contact; leaving the water out of the gas's divergence
 altogether breaks the bubble up within 20 ms.
 
+Tensile-instability control (``SPHConfig.tensile_control``, Sun et al. 2018, Comput.
+Phys. Commun. 224:63): where a particle of a sum-form material is in tension (its pressure
+above the background negative) and lies inside the fluid (free-surface indicator above
+``shifting.LAMBDA_SURFACE``), its pressure force takes the difference form
+      du_i/dt = -sum_j (p_j - p_i) grad_i W_ij V_j / rho_i
+(the corrected and ring forms likewise, with -p_i in place of p_i): the sum form between
+two particles in tension attracts them, and the particles of a region in tension pair up
+and open voids (Swegle et al. 1995); the difference form is 0 for a uniform pressure of
+either sign.  The solver hands the pair loops the pressure each particle puts into its own
+side of the pair (``p_self``: -p_i there, p_i elsewhere).  Free-surface particles keep the
+sum form, which stands for the background pressure beyond them.  The cost is momentum
+conservation in the regions in tension (the pair forces there are not opposite).
+
 Every pair contribution is computed from (x_i - x_j), which is exactly antisymmetric, so
-the momentum sum over all particles cancels to round-off (but for the gradient form
-above).
+the momentum sum over all particles cancels to round-off (but for the gradient form and
+the tensile-instability control above).
 
 Each of these pair terms is one function of ``pair_terms``; this module holds the two
 traversals that sum them: ``fluid_rates`` (each target sums its own list) and
@@ -98,8 +111,8 @@ from .pair_terms import (MU, NO_RATES, FluidSources, RateParameters, add_rates,
 
 
 @njit(cache=True, parallel=True)
-def fluid_rates(targets, offsets, neighbours, x, v, rho, inv_rho, mass, volume, p, c, h,
-                material, correction, source_correction, corrected_force, grad_rho,
+def fluid_rates(targets, offsets, neighbours, x, v, rho, inv_rho, mass, volume, p, p_self, c,
+                h, material, correction, source_correction, corrected_force, grad_rho,
                 grad_rho_self, dim, alpha, beta, delta, gravity, inv_w_dx, shift_r, want_shift,
                 axisym, axis_floor, gradient_material, drho, dv, de, shift_sum, max_mu):
     """Fill drho (nt,), dv (nt, 3), de (nt,), shift_sum (nt, 3), max_mu (nt,) for the
@@ -108,11 +121,12 @@ def fluid_rates(targets, offsets, neighbours, x, v, rho, inv_rho, mass, volume, 
     and wall ghosts included): ``inv_rho`` is 1/rho, ``volume`` the weight V_j = m_j/rho_j
     (the meridian area A_j in (r, z)), ``mass`` the mass of the artificial viscosity (the
     areal mass rho_j A_j in (r, z)), ``source_correction`` every source's L (used with
-    ``corrected_force``), ``grad_rho`` (N, 3) <grad rho>^L, where ``grad_rho_self`` says
+    ``corrected_force``), ``p_self`` the pressure each source puts into its own side of
+    a pair (``p``, or -p under the tensile-instability control), ``grad_rho`` (N, 3) <grad rho>^L, where ``grad_rho_self`` says
     which sources have their own (wall ghosts take the target's).  ``axisym``: the (r, z)
     ring form of ``sph.axisymmetric``, 1/r_i floored at ``axis_floor`` h_i.  The pair
     terms are those of ``pair_terms``, as in ``fluid_rates_pairs``."""
-    src = FluidSources(x, v, rho, inv_rho, mass, volume, p, c, h, material, grad_rho,
+    src = FluidSources(x, v, rho, inv_rho, mass, volume, p, p_self, c, h, material, grad_rho,
                        grad_rho_self)
     par = RateParameters(dim, alpha, beta, delta, shift_r, want_shift, corrected_force,
                          axisym, axis_floor, gradient_material)
@@ -177,7 +191,7 @@ def inverse_kernel_values(r, h, dim):
 
 @njit(cache=True, parallel=True)
 def fluid_rates_pairs(targets, target_of, starts, offsets, neighbours, x, v, rho, inv_rho,
-                      mass, volume, p, c, h, material, correction, source_correction,
+                      mass, volume, p, p_self, c, h, material, correction, source_correction,
                       corrected_force, grad_rho, grad_rho_self, dim, alpha, beta, delta,
                       gravity, inv_w_dx, shift_r, want_shift, axisym, axis_floor,
                       gradient_material, drho, dv, de, shift_sum, max_mu):
@@ -188,7 +202,7 @@ def fluid_rates_pairs(targets, target_of, starts, offsets, neighbours, x, v, rho
     row of ``correction``; a source that is not a target takes ``source_correction``."""
     nt = targets.shape[0]
     nchunk = starts.shape[0] - 1
-    src = FluidSources(x, v, rho, inv_rho, mass, volume, p, c, h, material, grad_rho,
+    src = FluidSources(x, v, rho, inv_rho, mass, volume, p, p_self, c, h, material, grad_rho,
                        grad_rho_self)
     par = RateParameters(dim, alpha, beta, delta, shift_r, want_shift, corrected_force,
                          axisym, axis_floor, gradient_material)

@@ -241,3 +241,66 @@ def corrected_divergence(targets, offsets, neighbours, x, volume, h, dim, correc
             acc += ((vector[j, 0] - vector[i, 0]) * g0 + (vector[j, 1] - vector[i, 1]) * g1
                     + (vector[j, 2] - vector[i, 2]) * g2)
         divergence[t] = acc
+
+
+@njit(cache=True, parallel=True)
+def own_phase_corrections(targets, offsets, neighbours, x, volume, h, dim, material, density,
+                          light, correction, grad_rho):
+    """Two-phase runs: for each target not of material ``light`` that has a neighbour of
+    another material (the dense phase at the interface), L_t renormalised over the
+    neighbours of its own material only, M_t = sum_j V_j (x_j - x_i) (x) grad_i W_ij
+    (j of i's material), into ``correction``, and its <grad rho>^L, which is over those
+    neighbours already, recomputed with it into ``grad_rho`` (nt, 3).  Where M_t is
+    singular or its smallest eigenvalue is below MIN_EIGENVALUE_RENORMALISATION (a
+    particle with too few neighbours of its own phase), L_t stays the renormalisation over
+    all neighbours.  Targets elsewhere keep both."""
+    for t in prange(targets.shape[0]):
+        _own_phase_correction(t, targets, offsets, neighbours, x, volume, h, dim, material,
+                              density, light, correction, grad_rho)
+
+
+@njit(cache=True, _nrt=False)
+def _own_phase_correction(t, targets, offsets, neighbours, x, volume, h, dim, material,
+                          density, light, correction, grad_rho):
+    i = targets[t]
+    own = material[i]
+    if own == light:
+        return
+    mixed = False
+    for s in range(offsets[t], offsets[t + 1]):
+        if material[neighbours[s]] != own:
+            mixed = True
+            break
+    if not mixed:
+        return
+    m00 = m11 = m22 = m01 = m02 = m12 = 0.0
+    g0 = g1 = g2 = 0.0
+    for s in range(offsets[t], offsets[t + 1]):
+        j = neighbours[s]
+        if material[j] != own:
+            continue
+        dx0, dx1, dx2, f = pair_gradient(x, i, j, h, volume, dim)
+        if f == 0.0:
+            continue
+        m00 -= f * dx0 * dx0
+        m11 -= f * dx1 * dx1
+        m22 -= f * dx2 * dx2
+        m01 -= f * dx0 * dx1
+        m02 -= f * dx0 * dx2
+        m12 -= f * dx1 * dx2
+        d = (density[j] - density[i]) * f
+        g0 += d * dx0
+        g1 += d * dx1
+        g2 += d * dx2
+    if dim < 3:
+        m22 = 1.0
+    if dim < 2:
+        m11 = 1.0
+    if min_eigenvalue_sym3(m00, m11, m22, m01, m02, m12) < MIN_EIGENVALUE_RENORMALISATION:
+        return
+    # positive definite past the eigenvalue test, so the inverse exists
+    l = correction[t]
+    inverse3_entries(m00, m01, m02, m01, m11, m12, m02, m12, m22, l)
+    grad_rho[t, 0] = l[0, 0] * g0 + l[0, 1] * g1 + l[0, 2] * g2
+    grad_rho[t, 1] = l[1, 0] * g0 + l[1, 1] * g1 + l[1, 2] * g2
+    grad_rho[t, 2] = l[2, 0] * g0 + l[2, 1] * g1 + l[2, 2] * g2

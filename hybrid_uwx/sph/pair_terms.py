@@ -132,15 +132,16 @@ def pair_geometry(own_x, own_h, x, h, j, dim):
 # the rates (``equations``)
 
 # the source fields of the rates loops (every source: targets, images, wall ghosts)
-FluidSources = namedtuple("FluidSources", "x v rho inv_rho mass volume p c h material "
+# (p_self: the pressure a particle puts into its own side of a pair's force, ``side_rates``)
+FluidSources = namedtuple("FluidSources", "x v rho inv_rho mass volume p p_self c h material "
                           "grad_rho has_grad")
 # the scheme's switches and coefficients
 RateParameters = namedtuple("RateParameters", "dim alpha beta delta shift_r want_shift "
                             "corrected_force axisym axis_floor gradient_material")
 # a target's data, held across its pair loop: x, v, grad_rho 3-tuples, correction its L
 # (9-tuple), inv_w_dx 1/W(dx, h), inv_r the floored 1/r of (r, z) runs (0 in Cartesian)
-FluidParticle = namedtuple("FluidParticle", "x v rho inv_rho p c h grad_rho material mass "
-                           "volume correction inv_w_dx inv_r")
+FluidParticle = namedtuple("FluidParticle", "x v rho inv_rho p p_self c h grad_rho material "
+                           "mass volume correction inv_w_dx inv_r")
 # a pair seen from its own particle a (module docstring): W, g = grad_a W_ab, du = u_a - u_b,
 # du_g = du . g, l_own_g = L_a g, l_other_g = L_b g, mu_ab, Pi_ab, and the delta-SPH pair
 # term diffusion = delta h_ab c_ab psi_ab . g (minus itself seen from b)
@@ -167,7 +168,7 @@ def inverse_radius(src, i, par):
 def fluid_particle(src, i, correction, inv_w_dx, inv_r):
     """Source i's data as a target (``FluidParticle``)."""
     return FluidParticle(row3(src.x, i), row3(src.v, i), src.rho[i], src.inv_rho[i], src.p[i],
-                         src.c[i], src.h[i], row3(src.grad_rho, i), src.material[i],
+                         src.p_self[i], src.c[i], src.h[i], row3(src.grad_rho, i), src.material[i],
                          src.mass[i], src.volume[i], correction, inv_w_dx, inv_r)
 
 
@@ -306,8 +307,8 @@ def interface_weight(rho_own, c_own, rho_other, c_other):
 
 @njit(inline="always")
 def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, rho_other, p_own,
-               p_other, c_own, c_other, inv_rho_own, vol_other, mass_other, r_own, r_other,
-               inv_r_own, inv_w_dx_own, material_own, material_other, par):
+               p_self_own, p_other, c_own, c_other, inv_rho_own, vol_other, mass_other, r_own,
+               r_other, inv_r_own, inv_w_dx_own, material_own, material_other, par):
     """Particle a's ``Rates`` from the pair (a, b): g, du, L_a g, L_b g and the delta-SPH
     term seen from a, the other terms from ``pair`` (symmetric); r_a, |r_b| and the
     floored 1/r_a in (r, z).  Continuity: rho_a (u_ab . L_a g) V_b (-rho_a times the
@@ -315,7 +316,9 @@ def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, rho_other, p
     two-phase run) and the delta-SPH term times V_b; momentum and energy: the pressure
     force (standard, ring or corrected; the gradient form on particles of
     ``par.gradient_material``) and the Monaghan viscosity with their work; shifting: the
-    delta+ sum."""
+    delta+ sum.  The sum forms (standard, ring, corrected) take a's pressure as
+    ``p_self_own``: p_a, or -p_a where the solver's tensile-instability control turns a's
+    pair force into the difference form (``SPHConfig.tensile_control``)."""
     weight = 1.0
     geometric = 1.0
     hoop = (0.0, 0.0)
@@ -325,6 +328,12 @@ def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, rho_other, p
     viscous = monaghan_viscosity(pair.pi_ab, mass_other, geometric)
     # two-phase runs: across the interface the other side moves at the acoustic interface
     # velocity, in the continuity and in the p dV work of the gradient form (``equations``)
+    # under the tensile-instability control (p_self = -p) the pressure takes the plain
+    # difference form: weight 1, on L_a under the corrected force, and in (r, z) no hoop
+    # force (``store_rates``), so that a uniform pressure exerts no force
+    pressure_weight = weight
+    if p_self_own != p_own:
+        pressure_weight = 1.0
     cross = 1.0
     if par.gradient_material >= 0 and material_own != material_other:
         cross = interface_weight(rho_own, c_own, rho_other, c_other)
@@ -335,17 +344,25 @@ def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, rho_other, p
         force = plus_scaled(force, -viscous, g)
         work = cross * work + 0.5 * viscous * pair.du_g
     elif par.corrected_force:
-        force, work = corrected_pressure(p_own, p_other, weight, inv_rho_own, vol_other,
-                                         l_own_g, l_other_g, du)
+        if p_self_own != p_own:
+            # the difference form on a's correction, -(p_b - p_a) L_a g V_b / rho_a, with
+            # the p dV work of the corrected divergence
+            force, work = corrected_pressure(-p_own, p_other, 1.0, inv_rho_own, vol_other,
+                                             l_own_g, l_own_g, du)
+            work = -work
+        else:
+            force, work = corrected_pressure(p_own, p_other, weight, inv_rho_own, vol_other,
+                                             l_own_g, l_other_g, du)
         force = plus_scaled(force, -viscous, g)
         work += 0.5 * viscous * pair.du_g
     elif par.axisym:
-        pressure, flow = ring_pressure(p_own, p_other, weight, inv_rho_own, vol_other,
-                                       pair.du_g)
+        pressure, flow = ring_pressure(p_self_own, p_other, pressure_weight, inv_rho_own,
+                                       vol_other, pair.du_g)
+        flow *= weight / pressure_weight     # the divergence keeps w_ab
         force = scaled(-(pressure + viscous), g)
         work = 0.5 * viscous * pair.du_g
     else:
-        along = standard_pressure(p_own, p_other, inv_rho_own, vol_other) + viscous
+        along = standard_pressure(p_self_own, p_other, inv_rho_own, vol_other) + viscous
         force = scaled(-along, g)
         work = 0.5 * along * pair.du_g
     shift = ZERO3
@@ -359,9 +376,9 @@ def side_rates(pair, g, du, l_own_g, l_other_g, diffusion, rho_own, rho_other, p
 def own_rates(pair, own, src, j, par):
     """The target's rates from its pair with source j."""
     return side_rates(pair, pair.g, pair.du, pair.l_own_g, pair.l_other_g, pair.diffusion,
-                      own.rho, src.rho[j], own.p, src.p[j], own.c, src.c[j], own.inv_rho,
-                      src.volume[j], src.mass[j], own.x[0], abs(src.x[j, 0]), own.inv_r,
-                      own.inv_w_dx, own.material, src.material[j], par)
+                      own.rho, src.rho[j], own.p, own.p_self, src.p[j], own.c, src.c[j],
+                      own.inv_rho, src.volume[j], src.mass[j], own.x[0], abs(src.x[j, 0]),
+                      own.inv_r, own.inv_w_dx, own.material, src.material[j], par)
 
 
 @njit(inline="always")
@@ -370,8 +387,9 @@ def other_rates(pair, own, src, j, inv_w_dx_j, inv_r_j, par):
     ``own``: the vectors reversed, L_a g and L_b g traded, the delta-SPH term negated."""
     return side_rates(pair, negated(pair.g), negated(pair.du), negated(pair.l_other_g),
                       negated(pair.l_own_g), -pair.diffusion, src.rho[j], own.rho, src.p[j],
-                      own.p, src.c[j], own.c, src.inv_rho[j], own.volume, own.mass, src.x[j, 0],
-                      abs(own.x[0]), inv_r_j, inv_w_dx_j, src.material[j], own.material, par)
+                      src.p_self[j], own.p, src.c[j], own.c, src.inv_rho[j], own.volume,
+                      own.mass, src.x[j, 0], abs(own.x[0]), inv_r_j, inv_w_dx_j,
+                      src.material[j], own.material, par)
 
 
 @njit(inline="always")
@@ -433,6 +451,8 @@ def store_rates(t, own, sums, mu_max, gravity, par, drho, dv, de, shift_sum, max
     if par.axisym:
         p_rho = own.p * own.inv_rho
         u_r = own.v[0]
+        # the difference form of the tensile-instability control has no hoop force
+        hoop_force = 0.0 if own.p_self != own.p else 1.0
         if own.material == par.gradient_material:
             # the gradient form has no hoop force; the work keeps the p u_r / r of the
             # divergence
@@ -440,10 +460,10 @@ def store_rates(t, own, sums, mu_max, gravity, par, drho, dv, de, shift_sum, max
             work -= p_rho * u_r * own.inv_r * hoop
         elif par.corrected_force:
             hoop = own.correction[0] * sums.hoop[0] + own.correction[1] * sums.hoop[1]
-            a0 += p_rho * own.inv_r * hoop
+            a0 += hoop_force * p_rho * own.inv_r * hoop
             work -= p_rho * u_r * own.inv_r * hoop
         else:
-            a0 += p_rho * own.inv_r * sums.hoop[0]
+            a0 += hoop_force * p_rho * own.inv_r * sums.hoop[0]
             work -= p_rho * (sums.flow + u_r * own.inv_r * sums.hoop[0])
         density_rate -= own.rho * u_r * own.inv_r
     drho[t] = density_rate

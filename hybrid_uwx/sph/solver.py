@@ -68,6 +68,7 @@ that cross one reflected back where ``reflect_at_mirrors`` is set; optionally an
 absorbing sponge layer (``sponge_width`` > 0, ``far_field``) on the remaining faces, or on a
 sphere of radius ``sponge_radius`` about ``sponge_centre``.
 """
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -160,6 +161,9 @@ class SPHConfig:
     background_pressure: float = 0.0
     interface_materials: tuple = ()
     gradient_material: int = -1
+    tensile_control: bool = False
+    own_phase_correction: bool = False
+    cavitation_pressure: float = -math.inf
 
     @property
     def axisymmetric(self):
@@ -401,6 +405,9 @@ class SPHSolver:
                                p_f := np.empty(rows.size), c_f := np.empty(rows.size))
             p[rows] = p_f
             c[rows] = c_f
+        if cfg.cavitation_pressure > -math.inf:
+            # the one-fluid cavitation cut-off: no fluid holds a pressure below it
+            np.maximum(p, cfg.cavitation_pressure, out=p)
         # images and neighbour lists: fluid targets first, then ghost mirror points
         src, img_sign, img_pos, X, offsets, neighbours = self._pair_lists(x, h, reuse)
         x3 = X[:n]  # the particles' rows (a view: read only)
@@ -479,6 +486,12 @@ class SPHSolver:
                                                volume, H, dim, material, RHO, LAM, want_shift,
                                                correction, indicator, g_f, grad_lam, V3, bulk,
                                                div)
+        if cfg.own_phase_correction and cfg.gradient_material >= 0:
+            # the dense phase at the interface: L (and its density gradient) over its own
+            # phase (``operators.own_phase_corrections``)
+            operators.own_phase_corrections(targets, fo, neighbours, X, volume, H, dim,
+                                            material, RHO, cfg.gradient_material, correction,
+                                            g_f)
         if isinstance(sel, slice):
             grad_rho = g_f
         else:
@@ -502,6 +515,9 @@ class SPHSolver:
             q_all[fl] = q
             P = P + extend(q_all)
             alpha_pairs = beta_pairs = 0.0
+        P_self = P
+        if cfg.tensile_control:
+            P_self = self._tensile_control(P, targets, material, indicator)
         if cfg.corrected_force:
             source_correction = self._source_corrections(correction, src, sign3, go, gn,
                                                          mirror3, h, X, volume, H, kind,
@@ -509,7 +525,8 @@ class SPHSolver:
         else:
             source_correction = np.zeros((1, 3, 3))
         fluid_rates_pairs(targets, target_of, chunks, fo, neighbours, X, V3, RHO, 1.0 / RHO,
-                          visc_mass, volume, P, C, H, material, correction, source_correction,
+                          visc_mass, volume, P, P_self, C, H, material, correction,
+                          source_correction,
                           cfg.corrected_force, GRAD, own_gradient, dim, alpha_pairs, beta_pairs,
                           cfg.delta, self._gravity, inverse_kernel_values(spacing, h[sel], dim),
                           cfg.shift_r, want_shift, cfg.axisymmetric, cfg.axis_floor,
@@ -537,6 +554,25 @@ class SPHSolver:
             if cfg.interface_materials:
                 rates["interface"] = (fo, neighbours, X, volume, H, material)
         return rates
+
+    def _tensile_control(self, P, targets, material, indicator):
+        """The pressures the targets put into their own side of the pair force under the
+        tensile-instability control of Sun et al. (2018, Comput. Phys. Commun. 224:63): a
+        particle of a sum-form material (not ``gradient_material``) whose pair pressure
+        (above the background) is negative and that lies inside the fluid (free-surface
+        indicator above ``LAMBDA_SURFACE``) takes -(p_b - p_a) grad W instead of
+        -(p_a + p_b) grad W, the difference form, which has no tensile instability
+        (``SPHConfig.tensile_control``); -p_a in its entry here does that.  Free-surface
+        particles keep the sum form, which holds the background pressure beyond them."""
+        cfg = self.config
+        own = P[targets]
+        tension = ((own < 0.0) & (indicator > shifting.LAMBDA_SURFACE)
+                   & (material[targets] != cfg.gradient_material))
+        if not tension.any():
+            return P
+        out = P.copy()
+        out[targets[tension]] = -own[tension]
+        return out
 
     def _bulk_viscous_pressure(self, div, x3, v3, rho, c, h):
         """Bulk artificial viscosity of the fluid particles (module docstring):

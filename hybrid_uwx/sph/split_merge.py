@@ -14,7 +14,11 @@ reference volume dx^d of the run (d = 2 in (r, z)):
   r of its centre), and they sum to m_p.  The meridian-area centroid stays at x_p, and so
   does the mass centroid in z (the mass centroid in r moves out by (OFFSET Delta)^2 / r_p,
   as the sub-cells' masses say it should).  A ring nearer the axis than 2 OFFSET Delta_p
-  (its cell would cross r = 0) is not split.
+  (its cell would cross r = 0) takes the radial offset r_p/2 instead (daughters at r_p/2
+  and 3 r_p/2): the masses m_p r_k/(4 r_p) still sum to m_p, and each daughter still has
+  the parent's density and A_p/4, since the four radii still sum to 4 r_p.  Left unsplit,
+  the rings next to the axis of an expanding bubble grew to 2.3 times the water's
+  meridian area (``docs/bubble.md``).
 * **merge** (2 -> 1) mutual nearest gas neighbours of one material, both below
   ``merge_volume`` dx^d (Vacondio et al. 2013, CMAME 256:132; PySPH ``FindMergeable``):
   m = m_a + m_b, x and u the mass-weighted means, volume kept (rho = m/(m_a/rho_a +
@@ -67,6 +71,7 @@ import math
 
 import numpy as np
 from numba import njit
+from scipy.spatial import cKDTree
 
 from ..core.callbacks import Callback
 from .neighbours import find_neighbours
@@ -76,7 +81,9 @@ OFFSET = 0.25          # daughters at +-OFFSET Delta_p along each axis
 SMOOTHING_RATIO = 0.5  # h_daughter / h_parent
 MERGE_MARGIN = 0.8     # merge below this fraction of the daughters' volume
 RADIUS = 0             # coordinate index of r in (r, z)
-AXIS_SLACK = 1e-9      # relative round-off allowed to a cell that touches the axis
+# a particle is at the interface when its nearest particle of the other phase lies within
+# this many of the larger of their two spacings (``interface_volumes``)
+INTERFACE_REACH = 1.5
 
 
 def split_volume(dim):
@@ -98,17 +105,36 @@ def check_thresholds(split_at, merge_at, dim):
                          f"at once (merge below {merge_at:g} dx^d)")
 
 
-def clear_of_axis(radius, spacing, offset=OFFSET):
-    """Rings whose cell, of side ``spacing`` about ``radius``, does not cross the axis
-    (r >= 2 offset spacing, with round-off slack for the first lattice column)."""
-    return radius >= 2.0 * offset * spacing * (1.0 - AXIS_SLACK)
-
-
 def particle_volume(position, mass, density, axisymmetric):
     """V = m/rho, or the meridian area m/(2 pi r rho) of rings [m^d]."""
     if axisymmetric:
         return mass / (2.0 * math.pi * np.abs(position[:, RADIUS]) * density)
     return mass / density
+
+
+def interface_volumes(particles, gas_materials, axisymmetric=False):
+    """(mean gas, mean water) particle volume at the interface (meridian areas in (r, z)),
+    or None where either phase has no particle there: the fluid particles whose nearest
+    fluid particle of the other phase lies within INTERFACE_REACH times the larger of the
+    two spacings (scipy's cKDTree)."""
+    s = particles
+    fluid = s.kind == FLUID
+    is_gas = np.isin(s.material, np.asarray(gas_materials))
+    gas = np.flatnonzero(fluid & is_gas)
+    water = np.flatnonzero(fluid & ~is_gas)
+    if gas.size == 0 or water.size == 0:
+        return None
+    x = s.position
+    volume = particle_volume(x, s.mass, s.density, axisymmetric)
+    spacing = volume ** (1.0 / s.dim)
+    near = []
+    for own, other in ((gas, water), (water, gas)):
+        d, k = cKDTree(x[other]).query(x[own], k=1)
+        reach = INTERFACE_REACH * np.maximum(spacing[own], spacing[other[k]])
+        near.append(own[d < reach])
+    if near[0].size == 0 or near[1].size == 0:
+        return None
+    return float(volume[near[0]].mean()), float(volume[near[1]].mean())
 
 
 @njit(cache=True)
@@ -137,10 +163,13 @@ def _daughters(position, mass, spacing, h, parents, offset, smoothing_ratio, axi
     for q in range(parents.shape[0]):
         p = parents[q]
         step = offset * spacing[p]
+        # next to the axis the radial offset is r_p/2 (module docstring)
+        radial = min(step, 0.5 * position[p, RADIUS]) if axisymmetric else step
         for s in range(k):
             row = q * k + s
             for a in range(dim):
-                x[row, a] = position[p, a] + step * pattern[s, a]
+                along = radial if a == RADIUS else step
+                x[row, a] = position[p, a] + along * pattern[s, a]
             if axisymmetric:
                 # ring masses of the sub-cells: same density, a quarter of the area
                 m[row] = mass[p] * (x[row, RADIUS] / position[p, RADIUS]) / k
@@ -173,9 +202,8 @@ def split(particles, rows, axisymmetric=False, offset=OFFSET,
     s = particles
     volume = particle_volume(s.position, s.mass, s.density, axisymmetric)
     spacing = volume ** (1.0 / s.dim)
-    if axisymmetric and not np.all(clear_of_axis(s.position[rows, RADIUS], spacing[rows],
-                                                 offset)):
-        raise ValueError("a ring within 2 offset spacings of the axis cannot be split")
+    if axisymmetric and not np.all(s.position[rows, RADIUS] > 0.0):
+        raise ValueError("a ring on the axis (r = 0) cannot be split")
     x, m, h, parent = _daughters(s.position, s.mass, spacing, s.smoothing_length, rows,
                                  float(offset), float(smoothing_ratio), bool(axisymmetric))
     values = {name: getattr(s, name)[parent] for name in s.names()}
@@ -287,16 +315,15 @@ def merge(particles, pairs, axisymmetric=False):
     return _replace(s, pairs.ravel(), values)
 
 
-def split_rows(particles, gas_materials, reference_spacing, split_at, axisymmetric=False,
-               offset=OFFSET):
-    """Rows of the fluid particles of ``gas_materials`` with V > split_at dx^d (rings too
-    near the axis left out)."""
+def split_rows(particles, gas_materials, reference_spacing, split_at, axisymmetric=False):
+    """Rows of the fluid particles of ``gas_materials`` with V > split_at dx^d (rings on
+    the axis left out)."""
     s = particles
     volume = particle_volume(s.position, s.mass, s.density, axisymmetric)
     gas = (s.kind == FLUID) & np.isin(s.material, np.asarray(gas_materials))
     big = gas & (volume > split_at * reference_spacing ** s.dim)
     if axisymmetric:
-        big &= clear_of_axis(s.position[:, RADIUS], volume ** (1.0 / s.dim), offset)
+        big &= s.position[:, RADIUS] > 0.0
     return np.flatnonzero(big)
 
 
@@ -328,8 +355,7 @@ def split_and_merge(particles, gas_materials, reference_spacing, axisymmetric=Fa
     split_at = split_volume(dim) if split_at is None else float(split_at)
     merge_at = merge_volume(dim) if merge_at is None else float(merge_at)
     check_thresholds(split_at, merge_at, dim)
-    rows = split_rows(particles, gas_materials, reference_spacing, split_at, axisymmetric,
-                      offset)
+    rows = split_rows(particles, gas_materials, reference_spacing, split_at, axisymmetric)
     split(particles, rows, axisymmetric, offset, smoothing_ratio)
     pairs = merge_pairs(particles, gas_materials, reference_spacing, merge_at, axisymmetric)
     merge(particles, pairs, axisymmetric)
@@ -339,13 +365,25 @@ def split_and_merge(particles, gas_materials, reference_spacing, axisymmetric=Fa
 class GasSplitMerge(Callback):
     """After every step, ``split_and_merge`` on the solver's particles, then
     ``solver.particles_changed()`` when an event happened.  Keeps the event totals (the
-    events themselves follow from the particle state, which the checkpoint holds)."""
+    events themselves follow from the particle state, which the checkpoint holds).
+
+    ``follow_interface``: the reference volume dx^d is the mean volume of the water
+    particles at the interface (``interface_volumes``; ``reference_spacing`` while there is
+    no interface), so that the gas particles there keep within [0.5, 2] of the water's
+    volume, the band the thresholds set (module docstring).  In plane 2D and 3D the
+    water's volumes hardly change (it is weakly compressible) and this is about the
+    lattice's dx^d; in (r, z) the meridian area of a water ring falls as the ring moves
+    out (its volume 2 pi r A is kept): next to a bubble of radius R it is about
+    dx^2 R0/R, so against a fixed dx^2 the gas there would reach 2 R/R0 times the water's
+    area before it splits."""
 
     name = "gas-split-merge"
 
     def __init__(self, solver, gas_materials, reference_spacing, split_at=None,
-                 merge_at=None, offset=OFFSET, smoothing_ratio=SMOOTHING_RATIO):
+                 merge_at=None, offset=OFFSET, smoothing_ratio=SMOOTHING_RATIO,
+                 follow_interface=False):
         self.solver = solver
+        self.follow_interface = bool(follow_interface)
         self.gas_materials = np.atleast_1d(np.asarray(gas_materials, dtype=np.int64))
         self.reference_spacing = float(reference_spacing)
         dim = solver.particles.dim
@@ -359,9 +397,19 @@ class GasSplitMerge(Callback):
     def due(self, loop):
         return True
 
+    def reference(self):
+        """The reference spacing dx of the thresholds now (class docstring)."""
+        if not self.follow_interface:
+            return self.reference_spacing
+        volumes = interface_volumes(self.solver.particles, self.gas_materials,
+                                    self.solver.config.axisymmetric)
+        if volumes is None:
+            return self.reference_spacing
+        return volumes[1] ** (1.0 / self.solver.particles.dim)
+
     def __call__(self, loop):
         counts = split_and_merge(self.solver.particles, self.gas_materials,
-                                 self.reference_spacing, self.solver.config.axisymmetric,
+                                 self.reference(), self.solver.config.axisymmetric,
                                  self.split_at, self.merge_at, self.offset,
                                  self.smoothing_ratio)
         if counts["split"] or counts["merged"]:
