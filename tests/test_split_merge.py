@@ -148,17 +148,21 @@ def test_ring_daughters_carry_the_masses_of_their_sub_cells():
 
 
 def test_rings_next_to_the_axis_split_with_half_their_radius_as_offset():
-    """A ring nearer the axis than half its spacing (its cell would cross r = 0) splits
-    with the radial offset r/2: daughters at r/2 and 3r/2, every one at r > 0 with the
-    parent's density, a quarter of its meridian area, the masses summing to the parent's,
-    and the axial offset dz/4 as elsewhere."""
+    """A ring nearer the axis than half its spacing (its cell would cross r = 0), but not
+    nearer than a quarter of it, splits with the radial offset r/2: daughters at r/2 and
+    3r/2, every one at r > 0 with the parent's density, a quarter of its meridian area, the
+    masses summing to the parent's, and the axial offset dz/4 as elsewhere."""
     dr = dz = 0.1
     rho = 3.0
-    centres = np.array([[0.02, 0.0], [0.049, 0.3]])
+    centres = np.array([[0.03, 0.0], [0.049, 0.3], [0.02, 0.6]])
     mass = 2.0 * math.pi * centres[:, 0] * rho * dr * dz
     s = make_particles(centres, density=rho, mass=mass, smoothing_length=0.2, material=GAS)
+    # the third, nearer the axis than a quarter of its spacing, is left alone
     assert sm.split_rows(s, [GAS], dr, 0.5, axisymmetric=True).tolist() == [0, 1]
     sm.split(s, np.arange(2), axisymmetric=True)
+    s.remove(np.arange(s.n) == 0)  # the unsplit third ring, first after the split
+    centres = centres[:2]
+    mass = mass[:2]
     r, z = s.position[:, 0], s.position[:, 1]
     for k, (r_p, z_p) in enumerate(centres):
         d = slice(4 * k, 4 * k + 4)

@@ -865,6 +865,8 @@ class SPHSolver:
             _eos_pressure(s.material[rows], self.materials.kinds, self.materials.params,
                           s.density[rows], s.internal_energy[rows], tmp_p)
             p[rows] = tmp_p
+        if self.config.cavitation_pressure > -math.inf:
+            np.maximum(p, self.config.cavitation_pressure, out=p)
         self._fields = {"position": _pad3(s.position), "velocity": _pad3(s.velocity),
                         "density": s.density, "pressure": p,
                         "internal_energy": s.internal_energy, "mass": s.mass,

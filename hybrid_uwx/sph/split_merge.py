@@ -18,7 +18,10 @@ reference volume dx^d of the run (d = 2 in (r, z)):
   and 3 r_p/2): the masses m_p r_k/(4 r_p) still sum to m_p, and each daughter still has
   the parent's density and A_p/4, since the four radii still sum to 4 r_p.  Left unsplit,
   the rings next to the axis of an expanding bubble grew to 2.3 times the water's
-  meridian area (``docs/bubble.md``).
+  meridian area (``docs/bubble.md``).  A ring nearer the axis than OFFSET Delta_p is not
+  split: a ring drifting to the axis keeps its volume 2 pi r A, so its area grows as 1/r,
+  and splitting it would cascade, each generation's inner daughters nearer the axis and
+  lighter (at R0/10 the (r, z) bubble failed at 80 ms with rings at r = 1e-5 m).
 * **merge** (2 -> 1) mutual nearest gas neighbours of one material, both below
   ``merge_volume`` dx^d (Vacondio et al. 2013, CMAME 256:132; PySPH ``FindMergeable``):
   m = m_a + m_b, x and u the mass-weighted means, volume kept (rho = m/(m_a/rho_a +
@@ -103,6 +106,12 @@ def check_thresholds(split_at, merge_at, dim):
     if not split_at / 2.0 ** dim > merge_at:
         raise ValueError(f"daughters of a split ({split_at / 2.0 ** dim:g} dx^d) would merge "
                          f"at once (merge below {merge_at:g} dx^d)")
+
+
+def off_axis(radius, spacing, offset=OFFSET):
+    """Rings far enough from the axis to be split: r >= offset x spacing (module
+    docstring)."""
+    return radius >= offset * spacing
 
 
 def particle_volume(position, mass, density, axisymmetric):
@@ -202,8 +211,8 @@ def split(particles, rows, axisymmetric=False, offset=OFFSET,
     s = particles
     volume = particle_volume(s.position, s.mass, s.density, axisymmetric)
     spacing = volume ** (1.0 / s.dim)
-    if axisymmetric and not np.all(s.position[rows, RADIUS] > 0.0):
-        raise ValueError("a ring on the axis (r = 0) cannot be split")
+    if axisymmetric and not np.all(off_axis(s.position[rows, RADIUS], spacing[rows], offset)):
+        raise ValueError("a ring nearer the axis than offset x its spacing cannot be split")
     x, m, h, parent = _daughters(s.position, s.mass, spacing, s.smoothing_length, rows,
                                  float(offset), float(smoothing_ratio), bool(axisymmetric))
     values = {name: getattr(s, name)[parent] for name in s.names()}
@@ -316,14 +325,14 @@ def merge(particles, pairs, axisymmetric=False):
 
 
 def split_rows(particles, gas_materials, reference_spacing, split_at, axisymmetric=False):
-    """Rows of the fluid particles of ``gas_materials`` with V > split_at dx^d (rings on
-    the axis left out)."""
+    """Rows of the fluid particles of ``gas_materials`` with V > split_at dx^d (rings
+    nearer the axis than OFFSET times their spacing left out)."""
     s = particles
     volume = particle_volume(s.position, s.mass, s.density, axisymmetric)
     gas = (s.kind == FLUID) & np.isin(s.material, np.asarray(gas_materials))
     big = gas & (volume > split_at * reference_spacing ** s.dim)
     if axisymmetric:
-        big &= s.position[:, RADIUS] > 0.0
+        big &= off_axis(s.position[:, RADIUS], volume ** (1.0 / s.dim))
     return np.flatnonzero(big)
 
 
