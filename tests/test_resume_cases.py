@@ -45,13 +45,23 @@ CASES = {
                        "--set", "level_radii=5,", "--set", "t_end=0.032", "--set",
                        "output_dt=0.01", "--set", "bubble_dt=0.002"],
 }
+# a weaker bubble (3 bar) next to the wall through its first collapse: the gas splits at
+# about 0.09 s (its area has doubled) and merges as it comes back (about 0.5 s); minutes
+SLOW_CASES = {
+    "bubble-wall-2d-merging": ["bubble-wall-2d", "--set", "dx=0.0695", "--set",
+                               "domain_radius=3.0", "--set", "level_radii=", "--set",
+                               "gas_pressure=3e5", "--set", "t_end=0.6", "--set",
+                               "output_dt=0.1", "--set", "bubble_dt=0.01"],
+}
+CASES.update(SLOW_CASES)
 
 
-def _run(argv, timeout=600):
+def _run(argv, timeout=1800):
     return subprocess.run(EXE + argv, capture_output=True, text=True, timeout=timeout)
 
 
-@pytest.mark.parametrize("name", list(CASES))
+@pytest.mark.parametrize("name", [pytest.param(name, marks=pytest.mark.slow)
+                                  if name in SLOW_CASES else name for name in CASES])
 def test_resume_after_sigkill_equals_the_uninterrupted_run(name, tmp_path):
     argv = CASES[name] + COMMON
     ref = tmp_path / "reference"
@@ -62,7 +72,7 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(name, tmp_path):
     out = tmp_path / "killed"
     run = subprocess.Popen(EXE + ["run"] + argv + ["--out", str(out)],
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 900
+    deadline = time.monotonic() + 1800
     while _gauge_rows(out) < target and run.poll() is None and time.monotonic() < deadline:
         time.sleep(0.002)
     rows = _gauge_rows(out)
@@ -74,7 +84,11 @@ def test_resume_after_sigkill_equals_the_uninterrupted_run(name, tmp_path):
     proc = _run(["run", "--resume", str(out), "--threads", "1", "--quiet"])
     assert proc.returncode == 0, proc.stderr
     _assert_same_run(out, ref)
-    if name == "bubble-wall-2d":
+    if name == "bubble-wall-2d-merging":
+        summary = json.loads((ref / "summary.json").read_text())
+        events = summary["gas-split-merge"]
+        assert events["split"] > 0 and events["merged"] > 0, events
+    if name.startswith("bubble-wall-2d"):
         assert (out / "bubble.csv").read_bytes() == (ref / "bubble.csv").read_bytes()
         columns, table = read_bubble(ref / "bubble.csv")
         gas = table[:, columns.index("gas_particles")]

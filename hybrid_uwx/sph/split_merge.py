@@ -429,5 +429,9 @@ class GasSplitMerge(Callback):
     def get_state(self):
         return dict(self.totals)
 
+    def summary(self):
+        """summary.json's "gas-split-merge": the parents split and the pairs merged."""
+        return dict(self.totals)
+
     def set_state(self, state):
         self.totals = {"split": int(state.get("split", 0)), "merged": int(state.get("merged", 0))}
