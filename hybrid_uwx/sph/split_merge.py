@@ -324,15 +324,16 @@ def merge(particles, pairs, axisymmetric=False):
     return _replace(s, pairs.ravel(), values)
 
 
-def split_rows(particles, gas_materials, reference_spacing, split_at, axisymmetric=False):
+def split_rows(particles, gas_materials, reference_spacing, split_at, axisymmetric=False,
+               offset=OFFSET):
     """Rows of the fluid particles of ``gas_materials`` with V > split_at dx^d (rings
-    nearer the axis than OFFSET times their spacing left out)."""
+    nearer the axis than ``offset`` times their spacing left out, as ``split`` asks)."""
     s = particles
     volume = particle_volume(s.position, s.mass, s.density, axisymmetric)
     gas = (s.kind == FLUID) & np.isin(s.material, np.asarray(gas_materials))
     big = gas & (volume > split_at * reference_spacing ** s.dim)
     if axisymmetric:
-        big &= off_axis(s.position[:, RADIUS], volume ** (1.0 / s.dim))
+        big &= off_axis(s.position[:, RADIUS], volume ** (1.0 / s.dim), offset)
     return np.flatnonzero(big)
 
 
@@ -364,7 +365,8 @@ def split_and_merge(particles, gas_materials, reference_spacing, axisymmetric=Fa
     split_at = split_volume(dim) if split_at is None else float(split_at)
     merge_at = merge_volume(dim) if merge_at is None else float(merge_at)
     check_thresholds(split_at, merge_at, dim)
-    rows = split_rows(particles, gas_materials, reference_spacing, split_at, axisymmetric)
+    rows = split_rows(particles, gas_materials, reference_spacing, split_at, axisymmetric,
+                      offset)
     split(particles, rows, axisymmetric, offset, smoothing_ratio)
     pairs = merge_pairs(particles, gas_materials, reference_spacing, merge_at, axisymmetric)
     merge(particles, pairs, axisymmetric)
